@@ -1,0 +1,1 @@
+"""Side-by-side timings of kfanim against reference libraries (``python -m benchmarks``)."""

@@ -1,0 +1,40 @@
+"""kfanim: interactive lessons on key-frame animation.
+
+The core (curves, rotations, timing, keyframes, mesh) needs numpy only. The views
+(``kfanim.plot``, ``kfanim.scene``) and the explorers (``kfanim.widgets``, ``kfanim.studio``)
+load matplotlib, pyvista and ipywidgets the first time they are used.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from .curves import *  # noqa: F403
+from .curves import __all__ as _curves_all
+from .keyframes import *  # noqa: F403
+from .keyframes import __all__ as _keyframes_all
+from .mesh import *  # noqa: F403
+from .mesh import __all__ as _mesh_all
+from .rotations import *  # noqa: F403
+from .rotations import __all__ as _rotations_all
+from .timing import *  # noqa: F403
+from .timing import __all__ as _timing_all
+
+__version__ = "0.1.0"
+
+_LAZY = ("plot", "scene", "widgets", "studio", "cli")
+
+__all__ = [*_curves_all, *_rotations_all, *_timing_all, *_keyframes_all, *_mesh_all]
+
+
+def __getattr__(name: str):
+    """Load a view or widget module on first use (``kf.widgets``, ``kf.scene``, ...)."""
+    if name in _LAZY:
+        module = importlib.import_module(f".{name}", __name__)
+        globals()[name] = module
+        return module
+    raise AttributeError(f"module 'kfanim' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted([*globals(), *_LAZY])

@@ -1,0 +1,3 @@
+"""Placeholder while the module is written (replaced before landing)."""
+
+__all__: list[str] = []
