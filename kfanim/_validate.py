@@ -46,7 +46,9 @@ def check_times(name: str, times: ArrayLike, minimum: int = 2) -> np.ndarray:
     if t.ndim != 1:
         raise ValueError(f"{name} must be one-dimensional; got shape {t.shape}")
     if t.size < minimum:
-        raise ValueError(f"{name} needs at least {minimum} keys; got {t.size}")
+        raise ValueError(
+            f"{name} needs at least {minimum} key{'s' if minimum != 1 else ''}; got {t.size}"
+        )
     check_finite(name, t)
     steps = np.diff(t)
     if (steps <= 0).any():

@@ -1,3 +1,870 @@
-"""Placeholder while the module is written (replaced before landing)."""
+"""Interpolating curves of the lesson: local (linear, Hermite, Catmull-Rom, Kochanek-Bartels)
+and global (polynomial, Bezier, B-spline), all numpy only.
 
-__all__: list[str] = []
+One protocol for every curve (learn it once)
+--------------------------------------------
+``curve(t)``
+    The curve's value. A scalar ``t`` gives one value: shape ``()`` for keys of shape ``(n,)``
+    and ``(d,)`` for keys of shape ``(n, d)``. An array of shape ``(m,)`` gives ``(m,)`` or
+    ``(m, d)`` (any shape ``s`` of ``t`` gives ``s`` or ``s + (d,)``).
+``curve.derivative(t, order=1)``
+    The ``order``-th derivative with respect to the curve's parameter (dP/dt for key-frame
+    curves, dP/du for Bezier and B-spline curves). Every curve here is made of polynomial
+    pieces, so derivatives beyond the pieces' degree exist and are zero.
+``curve.evaluate(t, order=0)``
+    Both of the above in one call (like ``splines``' ``evaluate(t, n)``).
+``curve.domain``
+    ``(start, end)`` of the parameter: ``(t_0, t_n)`` for key-frame curves, ``(0, 1)`` for
+    Bezier curves and B-splines with default knots.
+
+Key-frame curves (``Linear``, ``Hermite``, ``CatmullRom``, ``KochanekBartels``,
+``Polynomial``) take strictly increasing, possibly non-uniform ``times`` and ``values`` of shape
+``(n,)`` or ``(n, d)``; they keep both as read-only attributes ``times`` and ``values``. The local
+ones also have ``tangents`` (dP/dt at the keys) and ``segment(t) -> (index, u)`` with the lesson's
+local parameter ``u(t) = (t - t_i) / (t_{i+1} - t_i)``.
+
+Evaluation outside the keys
+---------------------------
+Key-frame curves *hold* their end keys: for ``t < t_0`` the value is ``P_0``, for ``t > t_n`` it
+is ``P_n``, and every derivative is zero there (an animation stands still before its first and
+after its last key). At ``t_0`` and ``t_n`` themselves the derivative is the one-sided derivative
+from inside. ``segment(t)`` gives ``(0, 0.0)`` before the first key and ``(n - 1, 1.0)`` after the
+last. Bezier curves and B-splines have a parameter ``u`` that must lie in their domain
+(``[0, 1]``); outside it they raise ``ValueError`` naming ``u``. At an interior key a piecewise
+curve is right-continuous: a derivative that jumps there takes the value of the segment after it.
+
+Speed: every curve is converted at construction to polynomial pieces in ``s = t - t_i`` and
+evaluated with Horner's rule in numpy. Sorted samples are evaluated one segment slice at a time
+(no gathers); unsorted ones with ``searchsorted``. There is no Python loop over ``t``.
+
+The notebooks ``02_linear_and_hermite``, ``03_catmull_rom`` and ``04_global_methods`` derive
+the formulas.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ._validate import (
+    _fmt,
+    as_float_array,
+    check_choice,
+    check_finite,
+    check_parameter,
+    check_times,
+    check_values,
+)
+
+__all__ = [
+    "Curve",
+    "Linear",
+    "Hermite",
+    "CatmullRom",
+    "KochanekBartels",
+    "Polynomial",
+    "Bezier",
+    "BSpline",
+    "hermite_basis",
+    "hermite_basis_derivative",
+    "hermite_matrix",
+    "bernstein",
+    "de_casteljau",
+    "catmull_rom_tangents",
+    "kochanek_bartels_tangents",
+]
+
+# Sorted samples are evaluated slice by slice when a segment holds this many samples on average.
+_SAMPLES_PER_SEGMENT = 64
+# Bezier curves up to this degree are evaluated in the power basis (fast); higher ones by
+# de Casteljau's algorithm (stable).
+_POWER_BASIS_MAX_DEGREE = 10
+# Sorted samples are evaluated in blocks of about this many numbers, so they stay in cache.
+_BLOCK_SIZE = 1 << 15
+
+
+# --------------------------------------------------------------------------------------------
+# small private helpers
+# --------------------------------------------------------------------------------------------
+def _readonly(array: np.ndarray) -> np.ndarray:
+    array = np.array(array, dtype=float)
+    array.setflags(write=False)
+    return array
+
+
+def _check_finite(name: str, array: np.ndarray) -> np.ndarray:
+    """Like ``check_finite``, with ``name = value`` for a scalar."""
+    if array.ndim == 0 and not np.isfinite(array):
+        raise ValueError(f"{name} must be finite; got {name} = {_fmt(array)}")
+    return check_finite(name, array)
+
+
+def _check_order(order) -> int:
+    """A derivative order: an integer >= 0."""
+    if isinstance(order, bool) or not isinstance(order, int | np.integer) or order < 0:
+        raise ValueError(f"order must be an integer >= 0; got order = {order!r}")
+    return int(order)
+
+
+def _check_degree_count(name: str, value, minimum: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}; got {name} = {value!r}")
+    return int(value)
+
+
+def _check_same_shape(name: str, array: np.ndarray, other: str, shape: tuple) -> None:
+    if array.shape != shape:
+        raise ValueError(
+            f"{name} must have the same shape as {other} {shape}; got shape {array.shape}"
+        )
+
+
+def _derivative_coefficients(coef: np.ndarray, order: int) -> np.ndarray:
+    """Coefficients (K - order, d, nseg) of the order-th derivative of sum_k coef[k] s^k."""
+    count = coef.shape[0]
+    if order == 0:
+        return coef
+    if order >= count:
+        return np.zeros((1, *coef.shape[1:]))
+    k = np.arange(order, count)
+    falling = np.ones(count - order)
+    for j in range(order):
+        falling *= k - j
+    return coef[order:] * falling[:, None, None]
+
+
+def _horner_block(column: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
+    """out (d, L) = sum_k column[k] s^k for one segment; column has shape (K, d)."""
+    count = column.shape[0]
+    if count == 1:
+        out[...] = column[0][:, None]
+        return
+    np.multiply(column[count - 1][:, None], s, out=out)
+    for k in range(count - 2, -1, -1):
+        out += column[k][:, None]
+        if k:
+            out *= s
+
+
+def _evaluate_pieces(breaks: np.ndarray, coef: np.ndarray, t: np.ndarray, inside: bool):
+    """Evaluate polynomial pieces at t (m,); returns (d, m).
+
+    Piece i is ``sum_k coef[k, :, i] (t - breaks[i])^k`` on ``[breaks[i], breaks[i+1])`` (the
+    last piece includes its right end). Outside ``[breaks[0], breaks[-1]]`` the caller fills in.
+    """
+    count, dim, nseg = coef.shape
+    m = t.size
+    out = np.empty((dim, m))
+    if m == 0:
+        return out
+    if m >= _SAMPLES_PER_SEGMENT * nseg and bool(np.all(t[1:] >= t[:-1])):
+        starts = np.searchsorted(t, breaks[:-1], "left")
+        stop = int(np.searchsorted(t, breaks[-1], "right"))
+        ends = np.append(starts[1:], stop)
+        block = max(1024, _BLOCK_SIZE // dim)
+        for i in range(nseg):
+            column = coef[:, :, i]
+            for a in range(int(starts[i]), int(ends[i]), block):
+                b = min(a + block, int(ends[i]))
+                _horner_block(column, t[a:b] - breaks[i], out[:, a:b])
+        return out
+    index = np.searchsorted(breaks[1:-1], t, "right")
+    if count == 1:
+        out[...] = coef[0][:, index]
+        return out
+    s = t if inside else np.clip(t, breaks[0], breaks[-1])
+    s = s - breaks[index]
+    np.multiply(coef[count - 1][:, index], s, out=out)
+    for k in range(count - 2, -1, -1):
+        out += coef[k][:, index]
+        if k:
+            out *= s
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# the protocol
+# --------------------------------------------------------------------------------------------
+class Curve:
+    """Base class of every curve: ``curve(t)``, ``curve.derivative(t, order)``, ``domain``.
+
+    Subclasses implement ``_evaluate(t, order, inside)`` for a flat, finite float array ``t``
+    (within the domain unless the curve holds its ends; ``inside`` says whether all of ``t`` is
+    within it) and return an array of shape (d, m); ``evaluate`` checks ``t`` and shapes the
+    result.
+    """
+
+    parameter = "t"  # the parameter's name, used in messages
+    holds_ends = True  # False: a parameter outside the domain raises
+    domain: tuple[float, float]
+    _scalar: bool  # values were given with shape (n,): drop the last axis of results
+
+    def __call__(self, t: ArrayLike) -> np.ndarray:
+        """The curve's value at ``t`` (scalar or array)."""
+        return self.evaluate(t, 0)
+
+    def derivative(self, t: ArrayLike, order: int = 1) -> np.ndarray:
+        """The ``order``-th derivative at ``t``; zero beyond the degree of the pieces."""
+        return self.evaluate(t, order)
+
+    def evaluate(self, t: ArrayLike, order: int = 0) -> np.ndarray:
+        """Value (``order=0``) or ``order``-th derivative at ``t``."""
+        order = _check_order(order)
+        name = self.parameter
+        query = as_float_array(name, t)
+        shape = query.shape
+        flat = query.ravel()
+        start, end = self.domain
+        inside = True
+        if flat.size:
+            low, high = flat.min(), flat.max()
+            if not (np.isfinite(low) and np.isfinite(high)):
+                _check_finite(name, query)
+            inside = bool(low >= start and high <= end)
+            if not inside and not self.holds_ends:
+                check_parameter(name, query if query.ndim == 0 else flat, start, end)
+        out = self._evaluate(flat, order, inside)
+        if self._scalar:
+            return out[0].reshape(shape)[()]
+        if not shape:
+            return out[:, 0].copy()
+        return out.T.reshape(*shape, out.shape[0])
+
+    def _evaluate(self, t: np.ndarray, order: int, inside: bool) -> np.ndarray:
+        raise NotImplementedError
+
+    def _describe(self) -> str:
+        return ""
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self._describe()})"
+
+
+class _Pieces(Curve):
+    """A curve made of polynomial pieces in ``s = t - breaks[i]`` (precomputed coefficients)."""
+
+    _breaks: np.ndarray  # (nseg + 1,)
+    _coef: np.ndarray  # (K, d, nseg), power basis in s, lowest power first
+
+    def _set_pieces(self, breaks: np.ndarray, coef: np.ndarray) -> None:
+        self._breaks = np.ascontiguousarray(breaks, dtype=float)
+        self._coef = np.ascontiguousarray(coef, dtype=float)
+        self._cache: dict[int, np.ndarray] = {0: self._coef}
+        self.domain = (float(breaks[0]), float(breaks[-1]))
+        last = self._coef[:, :, -1]
+        h = breaks[-1] - breaks[-2]
+        self._end_values = np.polyval(last[::-1], h)
+        self._start_values = self._coef[0, :, 0].copy()
+
+    def _coefficients(self, order: int) -> np.ndarray:
+        if order not in self._cache:
+            self._cache[order] = np.ascontiguousarray(_derivative_coefficients(self._coef, order))
+        return self._cache[order]
+
+    def _evaluate(self, t: np.ndarray, order: int, inside: bool) -> np.ndarray:
+        out = _evaluate_pieces(self._breaks, self._coefficients(order), t, inside)
+        if not inside:  # hold the end keys; derivatives vanish there
+            start, end = self.domain
+            before, after = t < start, t > end
+            out[:, before] = self._start_values[:, None] if order == 0 else 0.0
+            out[:, after] = self._end_values[:, None] if order == 0 else 0.0
+        return out
+
+    def _values_shape(self, array2d: np.ndarray) -> np.ndarray:
+        return _readonly(array2d[:, 0] if self._scalar else array2d)
+
+
+class _KeyCurve(_Pieces):
+    """A key-frame curve: ``times``, ``values``, and holds its end keys outside them."""
+
+    times: np.ndarray
+    values: np.ndarray
+
+    def _set_keys(self, times: ArrayLike, values: ArrayLike, minimum: int):
+        times = check_times("times", times, minimum=minimum)
+        values2d, self._scalar = check_values("values", values, count=times.size)
+        self.times = _readonly(times)
+        self.values = self._values_shape(values2d)
+        return times, values2d
+
+    def _describe(self) -> str:
+        shape = self.values.shape
+        return (
+            f"{self.times.size} keys, t in [{_fmt(self.times[0])}, {_fmt(self.times[-1])}], "
+            f"values shape {shape}"
+        )
+
+
+class _LocalCurve(_KeyCurve):
+    """A local key-frame curve: one Hermite-like piece per pair of neighbouring keys."""
+
+    incoming_tangents: np.ndarray  # dP/dt at the end of the segment before each key
+    outgoing_tangents: np.ndarray  # dP/dt at the start of the segment after each key
+
+    @property
+    def tangents(self) -> np.ndarray:
+        """dP/dt at the keys (the outgoing tangent where incoming and outgoing differ)."""
+        return self.outgoing_tangents
+
+    def segment(self, t: ArrayLike):
+        """``(index, u)``: the segment ``i`` with ``t_i <= t <= t_{i+1}`` and the local parameter
+        ``u = (t - t_i) / (t_{i+1} - t_i)`` in [0, 1] (clamped outside the keys).
+
+        A scalar ``t`` gives ``(int, float)``; an array gives two arrays of its shape.
+        """
+        query = _check_finite("t", as_float_array("t", t))
+        times = self.times
+        index = np.clip(np.searchsorted(times, query, "right") - 1, 0, times.size - 2)
+        u = (np.clip(query, times[0], times[-1]) - times[index]) / (times[index + 1] - times[index])
+        if query.ndim == 0:
+            return int(index), float(u)
+        return index, u
+
+    def _set_hermite(self, times, values2d, outgoing, incoming) -> None:
+        self._set_pieces(times, _hermite_coefficients(times, values2d, outgoing, incoming))
+        self._end_values = values2d[-1].copy()
+        self.outgoing_tangents = self._values_shape(outgoing)
+        self.incoming_tangents = self._values_shape(incoming)
+
+
+def _hermite_coefficients(times, values, outgoing, incoming) -> np.ndarray:
+    """Power coefficients (4, d, n-1) in s = t - t_i of the cubic Hermite segments.
+
+    With h = t_{i+1} - t_i, chord slope c = (P_{i+1} - P_i) / h, start tangent m0 and end
+    tangent m1 (both dP/dt): P(s) = P_i + m0 s + (3c - 2 m0 - m1)/h s^2 + (m0 + m1 - 2c)/h^2 s^3.
+    """
+    h = np.diff(times)[:, None]
+    p0, p1 = values[:-1], values[1:]
+    m0, m1 = outgoing[:-1], incoming[1:]
+    slope = (p1 - p0) / h
+    c2 = (3.0 * slope - 2.0 * m0 - m1) / h
+    c3 = (m0 + m1 - 2.0 * slope) / (h * h)
+    return np.stack([p0, m0, c2, c3]).transpose(0, 2, 1)
+
+
+# --------------------------------------------------------------------------------------------
+# local key-frame curves
+# --------------------------------------------------------------------------------------------
+class Linear(_LocalCurve):
+    """Piecewise linear interpolation: ``P(u) = (1 - u) P_i + u P_{i+1}``, u the local parameter.
+
+    Needs at least 2 keys. ``tangents`` are the outgoing slopes ``(P_{i+1} - P_i)/(t_{i+1} - t_i)``
+    (the last key repeats the last slope); ``incoming_tangents`` the slopes before each key.
+    """
+
+    def __init__(self, times: ArrayLike, values: ArrayLike):
+        times, values2d = self._set_keys(times, values, minimum=2)
+        slopes = np.diff(values2d, axis=0) / np.diff(times)[:, None]
+        self._set_pieces(times, np.stack([values2d[:-1], slopes]).transpose(0, 2, 1))
+        self._end_values = values2d[-1].copy()
+        self.outgoing_tangents = self._values_shape(np.vstack([slopes, slopes[-1:]]))
+        self.incoming_tangents = self._values_shape(np.vstack([slopes[:1], slopes]))
+
+
+class Hermite(_LocalCurve):
+    """Cubic Hermite interpolation through ``values`` with ``tangents`` = dP/dt at the keys.
+
+    On segment i with local parameter u and ``h = t_{i+1} - t_i``::
+
+        P(u) = P_i H0(u) + h P'_i H1(u) + h P'_{i+1} H2(u) + P_{i+1} H3(u)
+
+    The slide writes the derivatives with respect to u (``P'_0(u)``); a key's tangent dP/dt
+    becomes ``h * tangent`` in the segment's u (chain rule), so a tangent means the same on a
+    short and a long segment. Needs at least 2 keys; ``tangents`` has the shape of ``values``.
+    """
+
+    def __init__(self, times: ArrayLike, values: ArrayLike, tangents: ArrayLike):
+        times, values2d = self._set_keys(times, values, minimum=2)
+        given = as_float_array("tangents", tangents)
+        _check_same_shape("tangents", given, "values", self.values.shape)
+        tangents2d, _ = check_values("tangents", given, count=times.size)
+        self._set_hermite(times, values2d, tangents2d, tangents2d)
+
+
+def catmull_rom_tangents(times: ArrayLike, values: ArrayLike) -> np.ndarray:
+    """The lesson's finite-difference tangents ``P'_i = (P_{i+1} - P_{i-1})/(t_{i+1} - t_{i-1})``.
+
+    At the end keys (which lack a neighbour) the one-sided differences
+    ``P'_0 = (P_1 - P_0)/(t_1 - t_0)`` and ``P'_n = (P_n - P_{n-1})/(t_n - t_{n-1})``.
+    Same shape as ``values``; needs at least 2 keys.
+    """
+    times = check_times("times", times, minimum=2)
+    values2d, scalar = check_values("values", values, count=times.size)
+    tangents = _catmull_rom_tangents(times, values2d)
+    return tangents[:, 0] if scalar else tangents
+
+
+def _catmull_rom_tangents(times: np.ndarray, values: np.ndarray) -> np.ndarray:
+    tangents = np.empty_like(values)
+    tangents[1:-1] = (values[2:] - values[:-2]) / (times[2:] - times[:-2])[:, None]
+    tangents[0] = (values[1] - values[0]) / (times[1] - times[0])
+    tangents[-1] = (values[-1] - values[-2]) / (times[-1] - times[-2])
+    return tangents
+
+
+class CatmullRom(_LocalCurve):
+    """Hermite interpolation with the lesson's finite-difference tangents.
+
+    ``P'_i = (P_{i+1} - P_{i-1}) / (t_{i+1} - t_{i-1})`` at inner keys; at the end keys the
+    one-sided differences ``(P_1 - P_0)/(t_1 - t_0)`` and ``(P_n - P_{n-1})/(t_n - t_{n-1})``
+    (see ``catmull_rom_tangents``). With 2 keys this is the straight line between them.
+    Works for non-uniform times as is (the tangents are dP/dt). Needs at least 2 keys.
+    """
+
+    def __init__(self, times: ArrayLike, values: ArrayLike):
+        times, values2d = self._set_keys(times, values, minimum=2)
+        tangents = _catmull_rom_tangents(times, values2d)
+        self._set_hermite(times, values2d, tangents, tangents)
+
+
+def _check_shape_parameter(name: str, value: ArrayLike, count: int) -> np.ndarray:
+    """A Kochanek-Bartels parameter: a finite scalar or one number per key."""
+    arr = as_float_array(name, value)
+    if arr.ndim == 0:
+        arr = np.full(count, float(arr))
+    elif arr.shape != (count,):
+        raise ValueError(
+            f"{name} must be a scalar or have one entry per key ({count},); got shape {arr.shape}"
+        )
+    return check_finite(name, arr)
+
+
+def kochanek_bartels_tangents(
+    times: ArrayLike,
+    values: ArrayLike,
+    tension: ArrayLike = 0.0,
+    continuity: ArrayLike = 0.0,
+    bias: ArrayLike = 0.0,
+):
+    """Incoming and outgoing Kochanek-Bartels tangents (dP/dt) at every key.
+
+    At an inner key with chords ``A = P_i - P_{i-1}``, ``B = P_{i+1} - P_i``, span
+    ``T = t_{i+1} - t_{i-1}`` and tension t, continuity c, bias b::
+
+        incoming = [(1-t)(1-c)(1+b) A + (1-t)(1+c)(1-b) B] / T
+        outgoing = [(1-t)(1+c)(1+b) A + (1-t)(1-c)(1-b) B] / T
+
+    This is the classic (uniform) formula with the chords divided by ``T``: on uniform times it
+    is the classic tangent per unit time, and with t = c = b = 0 both equal the lesson's
+    Catmull-Rom ``(P_{i+1} - P_{i-1}) / (t_{i+1} - t_{i-1})`` on any times. At the end keys:
+    ``(1 - t)`` times the one-sided difference. Returns ``(incoming, outgoing)``, each shaped
+    like ``values``.
+    """
+    times = check_times("times", times, minimum=2)
+    values2d, scalar = check_values("values", values, count=times.size)
+    incoming, outgoing = _kb_tangents(times, values2d, tension, continuity, bias)
+    if scalar:
+        return incoming[:, 0], outgoing[:, 0]
+    return incoming, outgoing
+
+
+def _kb_tangents(times, values, tension, continuity, bias):
+    n = times.size
+    t = _check_shape_parameter("tension", tension, n)[:, None]
+    c = _check_shape_parameter("continuity", continuity, n)[:, None]
+    b = _check_shape_parameter("bias", bias, n)[:, None]
+    incoming = np.empty_like(values)
+    outgoing = np.empty_like(values)
+    before = values[1:-1] - values[:-2]
+    after = values[2:] - values[1:-1]
+    span = (times[2:] - times[:-2])[:, None]
+    ti, ci, bi = t[1:-1], c[1:-1], b[1:-1]
+    incoming[1:-1] = (1 - ti) * ((1 - ci) * (1 + bi) * before + (1 + ci) * (1 - bi) * after) / span
+    outgoing[1:-1] = (1 - ti) * ((1 + ci) * (1 + bi) * before + (1 - ci) * (1 - bi) * after) / span
+    first = (values[1] - values[0]) / (times[1] - times[0])
+    last = (values[-1] - values[-2]) / (times[-1] - times[-2])
+    incoming[0] = outgoing[0] = (1 - t[0]) * first
+    incoming[-1] = outgoing[-1] = (1 - t[-1]) * last
+    return incoming, outgoing
+
+
+class KochanekBartels(_LocalCurve):
+    """Hermite interpolation with Kochanek-Bartels (TCB) tangents.
+
+    ``tension``, ``continuity`` and ``bias`` are scalars or one number per key (typically in
+    [-1, 1]); the formulas are in ``kochanek_bartels_tangents``. Segment i starts with the
+    outgoing tangent of key i and ends with the incoming tangent of key i+1, so ``continuity``
+    != 0 makes a corner. All zero gives ``CatmullRom`` exactly, on uniform and non-uniform times.
+    ``tangents`` is ``outgoing_tangents``. Needs at least 2 keys.
+    """
+
+    def __init__(
+        self,
+        times: ArrayLike,
+        values: ArrayLike,
+        tension: ArrayLike = 0.0,
+        continuity: ArrayLike = 0.0,
+        bias: ArrayLike = 0.0,
+    ):
+        times, values2d = self._set_keys(times, values, minimum=2)
+        incoming, outgoing = _kb_tangents(times, values2d, tension, continuity, bias)
+        n = times.size
+        self.tension = _readonly(_check_shape_parameter("tension", tension, n))
+        self.continuity = _readonly(_check_shape_parameter("continuity", continuity, n))
+        self.bias = _readonly(_check_shape_parameter("bias", bias, n))
+        self._set_hermite(times, values2d, outgoing, incoming)
+
+
+# --------------------------------------------------------------------------------------------
+# global polynomial
+# --------------------------------------------------------------------------------------------
+class Polynomial(_KeyCurve):
+    """The global interpolating polynomial of degree n - 1 through n keys (barycentric form).
+
+    ``P(t) = sum_j w_j P_j / (t - t_j)  /  sum_j w_j / (t - t_j)``,
+    ``w_j = 1 / prod_{k != j} (t_j - t_k)`` (the second barycentric formula, numerically
+    stable; weights are scaled by a common factor that cancels). Derivatives: the k-th
+    derivative is the polynomial of degree n - 1 - k through ``D^k P`` at the keys, with the
+    differentiation matrix ``D_ij = (w_j / w_i) / (t_i - t_j)``, ``D_ii = -sum_{j != i} D_ij``.
+    Needs at least 1 key (one key gives a constant). Holds its end keys outside them.
+    """
+
+    _CHUNK = 8192
+
+    def __init__(self, times: ArrayLike, values: ArrayLike):
+        if np.size(times) == 0:
+            raise ValueError("times needs at least 1 key; got 0")
+        times, values2d = self._set_keys(times, values, minimum=1)
+        self._nodes = times
+        self._scale = 4.0 / (times[-1] - times[0]) if times.size > 1 else 1.0
+        diff = (times[:, None] - times[None, :]) * self._scale
+        np.fill_diagonal(diff, 1.0)
+        self.weights = _readonly(1.0 / np.prod(diff, axis=1))
+        self._derivative_values = {0: values2d}
+        self.domain = (float(times[0]), float(times[-1]))
+        self._start_values = values2d[0]
+        self._end_values = values2d[-1]
+
+    def _key_derivatives(self, order: int) -> np.ndarray:
+        """Values of the order-th derivative at the keys, shape (n, d)."""
+        n = self._nodes.size
+        if order >= n:
+            return np.zeros((n, self._derivative_values[0].shape[1]))
+        if order not in self._derivative_values:
+            x, w = self._nodes, self.weights
+            diff = x[:, None] - x[None, :]
+            np.fill_diagonal(diff, 1.0)
+            matrix = (w[None, :] / w[:, None]) / diff
+            np.fill_diagonal(matrix, 0.0)
+            np.fill_diagonal(matrix, -matrix.sum(axis=1))
+            previous = self._key_derivatives(order - 1)
+            self._derivative_values[order] = matrix @ previous
+        return self._derivative_values[order]
+
+    def _evaluate(self, t: np.ndarray, order: int, inside: bool) -> np.ndarray:
+        keys = self._key_derivatives(order)
+        out = np.empty((keys.shape[1], t.size))
+        query = t if inside else np.clip(t, *self.domain)
+        for start in range(0, t.size, self._CHUNK):
+            part = query[start : start + self._CHUNK]
+            out[:, start : start + part.size] = self._barycentric(part, keys).T
+        if not inside and order > 0:
+            out[:, (t < self.domain[0]) | (t > self.domain[1])] = 0.0
+        return out
+
+    def _barycentric(self, t: np.ndarray, keys: np.ndarray) -> np.ndarray:
+        diff = t[:, None] - self._nodes[None, :]
+        exact = diff == 0.0
+        diff[exact] = 1.0
+        q = self.weights / diff
+        with np.errstate(divide="ignore", invalid="ignore"):  # rows at a key are replaced below
+            result = (q @ keys) / q.sum(axis=1)[:, None]
+        rows, cols = np.nonzero(exact)
+        result[rows] = keys[cols]
+        return result
+
+
+# --------------------------------------------------------------------------------------------
+# Bezier curves
+# --------------------------------------------------------------------------------------------
+def bernstein(n: int, i: int, u: ArrayLike) -> np.ndarray:
+    """The Bernstein polynomial ``B_{i,n}(u) = C(n, i) u^i (1 - u)^(n - i)``, 0 <= i <= n.
+
+    Vectorized over ``u`` (any real u; the basis is used on [0, 1]).
+    """
+    n = _check_degree_count("n", n, 0)
+    if isinstance(i, bool) or not isinstance(i, int | np.integer) or not 0 <= i <= n:
+        raise ValueError(f"i must be an integer with 0 <= i <= n = {n}; got i = {i!r}")
+    u = _check_finite("u", as_float_array("u", u))
+    return math.comb(n, int(i)) * u**i * (1.0 - u) ** (n - i)
+
+
+def de_casteljau(points: ArrayLike, u: ArrayLike) -> list[np.ndarray]:
+    """Every level of de Casteljau's construction at parameter ``u`` in [0, 1].
+
+    Level 0 is the control points, level r has ``n + 1 - r`` points
+    ``P^r_i = (1 - u) P^(r-1)_i + u P^(r-1)_(i+1)``, and the last level holds one point: the
+    curve point. For a scalar ``u`` level r has shape ``(n + 1 - r,)`` or ``(n + 1 - r, d)``
+    (like ``points``); for ``u`` of shape ``(m,)`` every level has a leading u axis:
+    ``(m, n + 1 - r)`` or ``(m, n + 1 - r, d)``. So the curve point is ``levels[-1][0]``
+    (scalar u) or ``levels[-1][:, 0]`` (array u).
+    """
+    points2d, scalar = check_values("points", points)
+    if points2d.shape[0] < 1:
+        raise ValueError("points needs at least 1 point; got 0")
+    uu = check_parameter("u", _check_finite("u", as_float_array("u", u)))
+    weights = uu[..., None, None]
+    level = np.broadcast_to(points2d, (*uu.shape, *points2d.shape)).copy()
+    levels = [level]
+    while level.shape[-2] > 1:
+        level = (1.0 - weights) * level[..., :-1, :] + weights * level[..., 1:, :]
+        levels.append(level)
+    return [lvl[..., 0] for lvl in levels] if scalar else levels
+
+
+def _casteljau_point(points: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """The curve point only (no levels kept) at u (m,): shape (d, m), updated in place."""
+    work = np.repeat(points[:, :, None], u.size, axis=2)  # (n + 1, d, m)
+    for count in range(points.shape[0] - 1, 0, -1):
+        low = work[:count]
+        step = work[1 : count + 1] - low
+        step *= u
+        low += step  # P_i + u (P_{i+1} - P_i)
+    return work[0]
+
+
+def _bezier_power_coefficients(points: np.ndarray) -> np.ndarray:
+    """Power-basis coefficients a_j = C(n, j) Delta^j P_0, shape (n + 1, d)."""
+    n = points.shape[0] - 1
+    coef = np.empty_like(points)
+    differences = points
+    for j in range(n + 1):
+        coef[j] = math.comb(n, j) * differences[0]
+        differences = np.diff(differences, axis=0)
+    return coef
+
+
+class Bezier(_Pieces):
+    """The Bezier curve ``P(u) = sum_i B_{i,n}(u) P_i`` of degree n = len(points) - 1.
+
+    ``u`` must lie in [0, 1]. ``method``: ``"power"`` evaluates precomputed power-basis
+    coefficients with Horner's rule (fast; well conditioned up to degree ~10),
+    ``"casteljau"`` runs de Casteljau's algorithm (stable at any degree), ``"auto"`` (default)
+    picks power up to degree 10. The derivative is the Bezier curve of ``derivative_points``:
+    ``n (P_{i+1} - P_i)`` for the first. Needs at least 2 points.
+    """
+
+    parameter = "u"
+    holds_ends = False
+
+    def __init__(self, points: ArrayLike, method: str = "auto"):
+        points2d, self._scalar = check_values("points", points)
+        if points2d.shape[0] < 2:
+            raise ValueError(f"points needs at least 2 points; got {points2d.shape[0]}")
+        check_choice("method", method, ("auto", "power", "casteljau"))
+        self.points = self._values_shape(points2d)
+        self.degree = points2d.shape[0] - 1
+        if method == "auto":
+            method = "power" if self.degree <= _POWER_BASIS_MAX_DEGREE else "casteljau"
+        self.method = method
+        self._points2d = points2d
+        coef = _bezier_power_coefficients(points2d)[:, :, None]
+        self._set_pieces(np.array([0.0, 1.0]), coef)
+        self._end_values = points2d[-1]
+
+    def derivative_points(self, order: int = 1) -> np.ndarray:
+        """Control points of the ``order``-th derivative (a Bezier curve of degree n - order):
+        ``n (n-1) ... (n-order+1) Delta^order P_i``. Beyond the degree: one zero point."""
+        order = _check_order(order)
+        pts = self._derivative_points2d(order)
+        return pts[:, 0] if self._scalar else pts
+
+    def _derivative_points2d(self, order: int) -> np.ndarray:
+        n = self.degree
+        if order > n:
+            return np.zeros((1, self._points2d.shape[1]))
+        factor = math.perm(n, order)
+        return factor * np.diff(self._points2d, n=order, axis=0)
+
+    def _evaluate(self, t: np.ndarray, order: int, inside: bool) -> np.ndarray:
+        if self.method == "power":
+            return super()._evaluate(t, order, inside)
+        points = self._derivative_points2d(order)
+        out = np.empty((points.shape[1], t.size))
+        block = max(1024, _BLOCK_SIZE // points.size)
+        for start in range(0, t.size, block):  # blocks keep the work array in cache
+            part = t[start : start + block]
+            out[:, start : start + part.size] = _casteljau_point(points, part)
+        return out
+
+    def _describe(self) -> str:
+        return f"degree {self.degree}, points shape {self.points.shape}"
+
+
+# --------------------------------------------------------------------------------------------
+# B-splines
+# --------------------------------------------------------------------------------------------
+def _check_knots(knots: ArrayLike, count: int, degree: int) -> np.ndarray:
+    """User knots: count + degree + 1 finite, non-decreasing numbers, none repeated more than
+    degree + 1 times, with a non-empty domain knots[degree] < knots[count]."""
+    knots = as_float_array("knots", knots)
+    expected = count + degree + 1
+    if knots.ndim != 1 or knots.size != expected:
+        raise ValueError(
+            f"knots must be a 1-D array of len(points) + degree + 1 = {count} + {degree} + 1 "
+            f"= {expected} numbers; got shape {knots.shape}"
+        )
+    check_finite("knots", knots)
+    steps = np.diff(knots)
+    if (steps < 0).any():
+        i = int(np.argmax(steps < 0)) + 1
+        raise ValueError(
+            f"knots must be non-decreasing; knots[{i}] = {_fmt(knots[i])} is < "
+            f"knots[{i - 1}] = {_fmt(knots[i - 1])}"
+        )
+    _, first, repeats = np.unique(knots, return_index=True, return_counts=True)
+    if (repeats > degree + 1).any():
+        j = int(np.argmax(repeats > degree + 1))
+        raise ValueError(
+            f"knots must not repeat a value more than degree + 1 = {degree + 1} times; "
+            f"knots[{first[j]}] = {_fmt(knots[first[j]])} appears {repeats[j]} times"
+        )
+    if not knots[degree] < knots[count]:
+        raise ValueError(
+            f"knots must give a non-empty domain knots[degree] < knots[len(points)]; got "
+            f"knots[{degree}] = {_fmt(knots[degree])}, knots[{count}] = {_fmt(knots[count])}"
+        )
+    return knots
+
+
+def _clamped_uniform_knots(count: int, degree: int) -> np.ndarray:
+    """degree + 1 zeros, equally spaced inner knots, degree + 1 ones."""
+    inner = np.linspace(0.0, 1.0, count - degree + 1)[1:-1]
+    return np.concatenate([np.zeros(degree + 1), inner, np.ones(degree + 1)])
+
+
+def _de_boor(knots, points, degree, u, span) -> np.ndarray:
+    """de Boor's algorithm at u (m,) in knot spans ``span`` (m,) (knots[span] <= u)."""
+    k = degree
+    d = points[span[:, None] - k + np.arange(k + 1)]  # (m, k + 1, dim)
+    for r in range(1, k + 1):
+        for i in range(k, r - 1, -1):
+            left = knots[span + i - k]
+            right = knots[span + 1 + i - r]
+            alpha = ((u - left) / (right - left))[:, None]
+            d[:, i] = (1.0 - alpha) * d[:, i - 1] + alpha * d[:, i]
+    return d[:, k]
+
+
+class BSpline(_Pieces):
+    """The B-spline curve ``P(u) = sum_i N_{i,degree}(u) P_i`` (de Boor's algorithm).
+
+    ``degree`` is any integer from 1 to len(points) - 1. Default ``knots``: clamped and uniform
+    (degree + 1 zeros, equally spaced inner knots, degree + 1 ones), so the curve starts at
+    ``P_0``, ends at ``P_n`` and ``u`` runs over [0, 1]. User ``knots``: len(points) + degree + 1
+    non-decreasing numbers; ``u`` then runs over the domain ``[knots[degree], knots[n]]``
+    (``domain``). At construction each knot span is converted by de Boor's algorithm (values
+    and derivatives at its start) to a polynomial piece; evaluation is Horner's rule.
+    """
+
+    parameter = "u"
+    holds_ends = False
+
+    def __init__(self, points: ArrayLike, degree: int = 3, knots: ArrayLike | None = None):
+        points2d, self._scalar = check_values("points", points)
+        count = points2d.shape[0]
+        if count < 2:
+            raise ValueError(f"points needs at least 2 points; got {count}")
+        degree = _check_degree_count("degree", degree, 1)
+        if degree >= count:
+            raise ValueError(
+                f"degree must be < len(points) = {count} (at most {count - 1}); "
+                f"got degree = {degree}"
+            )
+        knots = _clamped_uniform_knots(count, degree) if knots is None else knots
+        knots = _check_knots(knots, count, degree)
+        self.points = self._values_shape(points2d)
+        self.degree = degree
+        self.knots = _readonly(knots)
+        self._points2d = points2d
+        self._basis_curve: BSpline | None = None
+        breaks = np.unique(knots[degree : count + 1])
+        spans = np.searchsorted(knots, breaks[:-1], "right") - 1
+        self._set_pieces(breaks, self._span_coefficients(breaks[:-1], spans))
+        self._end_values = self._end_point()
+
+    def _span_coefficients(self, starts: np.ndarray, spans: np.ndarray) -> np.ndarray:
+        """Taylor coefficients P^(r)(start) / r! of every knot span, shape (degree+1, d, nseg)."""
+        knots, points, degree = self.knots, self._points2d, self.degree
+        coef = np.empty((degree + 1, points.shape[1], starts.size))
+        for r in range(self.degree + 1):
+            coef[r] = _de_boor(knots, points, degree, starts, spans - r).T / math.factorial(r)
+            if degree > 0:
+                gaps = knots[degree + 1 : degree + points.shape[0]] - knots[1 : points.shape[0]]
+                safe = np.where(gaps > 0, gaps, 1.0)[:, None]
+                points = np.where(gaps[:, None] > 0, degree * np.diff(points, axis=0) / safe, 0)
+                knots, degree = knots[1:-1], degree - 1
+        return coef
+
+    def _end_point(self) -> np.ndarray:
+        """The value at the domain's end (from inside the last span)."""
+        end = np.array([self.domain[1]])
+        span = np.array([np.searchsorted(self.knots, end[0], "left") - 1])
+        return _de_boor(self.knots, self._points2d, self.degree, end, span)[0]
+
+    def basis(self, u: ArrayLike) -> np.ndarray:
+        """The basis functions ``N_{i,degree}(u)``: shape ``(len(points),)`` for a scalar u,
+        ``(m, len(points))`` for u of shape (m,). They sum to 1 on the domain."""
+        if self._basis_curve is None:
+            self._basis_curve = BSpline(np.eye(self._points2d.shape[0]), self.degree, self.knots)
+        return self._basis_curve(u)
+
+    def _describe(self) -> str:
+        return f"degree {self.degree}, points shape {self.points.shape}, {self.knots.size} knots"
+
+
+# --------------------------------------------------------------------------------------------
+# Hermite basis
+# --------------------------------------------------------------------------------------------
+# Columns: coefficients of H0, H1, H2, H3 on the powers [u^3, u^2, u, 1]. This is the slide's
+# matrix; it multiplies the vector [P0, P0', P1', P1] of the slide's weighted sum.
+_HERMITE_COLUMNS = np.array(
+    [[2.0, 1.0, 1.0, -2.0], [-3.0, -2.0, -1.0, 3.0], [0.0, 1.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]]
+)
+
+
+def _power_row(u: np.ndarray, order: int) -> np.ndarray:
+    """The order-th derivative of [u^3, u^2, u, 1], shape (..., 4)."""
+    powers = np.array([3, 2, 1, 0])
+    factor = np.ones(4)
+    for j in range(order):
+        factor = factor * (powers - j)
+    exponent = np.maximum(powers - order, 0)
+    return factor * u[..., None] ** exponent
+
+
+def hermite_basis(u: ArrayLike) -> np.ndarray:
+    """The lesson's Hermite basis ``[H0, H1, H2, H3](u)``, shape ``u.shape + (4,)``.
+
+    ``H0 = 2u^3 - 3u^2 + 1``, ``H1 = u^3 - 2u^2 + u``, ``H2 = u^3 - u^2``, ``H3 = -2u^3 + 3u^2``;
+    the segment is ``P(u) = P0 H0 + P0' H1 + P1' H2 + P1 H3`` with P0', P1' = dP/du.
+    """
+    return hermite_basis_derivative(u, 0)
+
+
+def hermite_basis_derivative(u: ArrayLike, order: int = 1) -> np.ndarray:
+    """The ``order``-th u-derivative of ``[H0, H1, H2, H3]``, shape ``u.shape + (4,)``;
+    zero beyond order 3."""
+    order = _check_order(order)
+    u = _check_finite("u", as_float_array("u", u))
+    return _power_row(u, order) @ _HERMITE_COLUMNS
+
+
+def hermite_matrix() -> np.ndarray:
+    """The 4x4 matrix M with ``P(u) = [u^3, u^2, u, 1] @ M @ [P0, P0', P1, P1']``.
+
+    Its columns are the coefficient vectors of H0, H1, H3, H2 (in that order), matching the
+    vector ``[P0, P0', P1, P1']``; P0', P1' are derivatives with respect to u (``h * dP/dt``)::
+
+        [[ 2,  1, -2,  1],
+         [-3, -2,  3, -1],
+         [ 0,  1,  0,  0],
+         [ 1,  0,  0,  0]]
+
+    Note (slides): the slide's matrix has the columns of H0, H1, H2, H3, which belong to the
+    order ``[P0, P0', P1', P1]`` of its weighted sum, but it multiplies the vector
+    ``[P0, P0', P1, P1']``: its last two columns are swapped for that vector.
+    """
+    return _HERMITE_COLUMNS[:, [0, 1, 3, 2]].copy()

@@ -1,20 +1,127 @@
-"""Matplotlib drawing for the explorers (view layer: imports the core, never widgets).
+"""Matplotlib drawing for the lessons and the explorers (view layer: imports the core only).
 
 ``new_figure`` makes a figure once, on an interactive ipympl canvas where ipympl is installed
 (a live widget in JupyterLab, a plain Agg canvas in effect everywhere else). ``Blitter`` redraws
 only the artists that move: the static background is cached after each full draw, and an update
-restores it, draws the moving artists and blits (about 1 ms instead of a full ~25 ms redraw).
+restores it, draws the moving artists and blits (a few ms instead of a full ~25 ms redraw).
+
+Besides these two, the module holds the small drawing helpers the explorers share (styled axes,
+key lines, limits that grow only when the data leave them, per-segment sampling) and the static
+figures the notebooks show (``hermite_basis_figure``, ``runge_figure``, ...). Every number drawn
+comes from :mod:`kfanim.curves`; the helpers here only place it on the screen.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
+from contextlib import contextmanager
 
+import matplotlib
+import numpy as np
 from matplotlib.artist import Artist
+from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
+from numpy.typing import ArrayLike
 
-__all__ = ["new_figure", "Blitter", "is_widget_canvas"]
+__all__ = [
+    "new_figure",
+    "Blitter",
+    "is_widget_canvas",
+    "COLORS",
+    "BASIS_COLORS",
+    "LEVEL_COLORS",
+    "basis_color",
+    "lesson_style",
+    "style_axes",
+    "padded_limits",
+    "fit_limits",
+    "PiecewiseSamples",
+    "KeyLines",
+    "axes_span",
+    "set_span",
+    "pixel_distance",
+    "DerivativeAxes",
+    "linear_figure",
+    "hermite_basis_figure",
+    "tangent_length_figure",
+    "catmull_rom_figure",
+    "runge_figure",
+    "de_casteljau_figure",
+    "continuity_figure",
+]
+
+# -- colours and style ----------------------------------------------------------------------
+
+COLORS = {
+    "curve": "#1f5fa8",
+    "key": "#c62828",
+    "tangent": "#2e7d32",
+    "handle": "#2e7d32",
+    "cursor": "#555555",
+    "old": "#9e9e9e",
+    "reference": "#9e9e9e",
+    "velocity": "#6a3d9a",
+    "acceleration": "#b15928",
+    "shade": "#ffcc80",
+    "segment": "#ff7f00",
+    "polygon": "#888888",
+}
+"""The colours every lesson figure uses for the same things (curve, keys, tangents, ...)."""
+
+BASIS_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728")
+"""Colours of the Hermite basis functions H0, H1, H2, H3 (and of their weighted terms)."""
+
+LEVEL_COLORS = ("#888888", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2")
+"""Colours of the levels of de Casteljau's construction (level 0 is the control polygon)."""
+
+
+
+def basis_color(i: int, count: int):
+    """The i-th of ``count`` colours along the lessons' colormap (basis functions, points)."""
+    return matplotlib.colormaps["viridis"](0.9 * i / max(1, count - 1))
+
+
+_STYLE = {
+    "font.size": 8.0,
+    "axes.titlesize": 9.0,
+    "axes.labelsize": 8.0,
+    "legend.fontsize": 7.0,
+    "legend.framealpha": 0.85,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "figure.facecolor": "white",
+    "savefig.facecolor": "white",
+    "lines.linewidth": 1.6,
+}
+
+
+@contextmanager
+def lesson_style():
+    """The lessons' matplotlib settings (small fonts for small interactive figures)."""
+    with matplotlib.rc_context(_STYLE):
+        yield
+
+
+def style_axes(
+    ax: Axes, title: str | None = None, xlabel: str | None = None, ylabel: str | None = None
+) -> Axes:
+    """Title, labels, a light grid and small tick labels (kept when ticks are re-created)."""
+    if title:
+        ax.set_title(title, fontsize=9, loc="left")
+    if xlabel:
+        ax.set_xlabel(xlabel, fontsize=8, labelpad=1)
+    if ylabel:
+        ax.set_ylabel(ylabel, fontsize=8, labelpad=1)
+    ax.tick_params(labelsize=7, length=2.5, pad=1.5)
+    ax.grid(True, alpha=0.3, linewidth=0.6)
+    for side in ("top", "right"):
+        ax.spines[side].set_visible(False)
+    return ax
+
+
+# -- figures and blitting -------------------------------------------------------------------
 
 
 def new_figure(figsize: tuple[float, float] = (7.0, 4.5), **kwargs) -> Figure:
@@ -39,6 +146,13 @@ def new_figure(figsize: tuple[float, float] = (7.0, 4.5), **kwargs) -> Figure:
     return fig
 
 
+def _static_figure(figsize: tuple[float, float], dpi: float = 100) -> Figure:
+    """A plain Agg figure for the notebooks' static pictures (no widget)."""
+    fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
+
+
 def is_widget_canvas(fig: Figure) -> bool:
     """True when the figure's canvas is an ipywidgets widget (ipympl)."""
     try:
@@ -57,10 +171,11 @@ class Blitter:
         The figure whose canvas is blitted.
     artists : iterable of Artist
         The artists an update changes; they are marked animated so a full draw leaves them out
-        of the cached background (``savefig`` still draws them).
+        of the cached background (``savefig`` still draws them). They are drawn in z-order.
 
     Call ``update()`` after changing artist data; call ``full_redraw()`` after anything that
-    changes the background (axis limits, ticks, legends, static artists).
+    changes the background (axis limits, ticks, legends, static artists). Both finish the Agg
+    rendering before they return (an ipympl canvas then sends the new picture to the browser).
     """
 
     def __init__(self, fig: Figure, artists: Iterable[Artist]):
@@ -77,6 +192,7 @@ class Blitter:
         for artist in artists:
             artist.set_animated(True)
             self.artists.append(artist)
+        self.artists.sort(key=lambda artist: artist.get_zorder())  # stable: ties keep order
         self._background = None
 
     def _on_draw(self, event) -> None:
@@ -109,3 +225,408 @@ class Blitter:
         self._draw_artists()
         canvas.blit(self.figure.bbox)
         self.blits += 1
+
+
+# -- limits, sampling, key lines ------------------------------------------------------------
+
+
+def padded_limits(low: float, high: float, margin: float = 0.1) -> tuple[float, float]:
+    """``(low, high)`` widened by ``margin`` of the span on both sides (never empty)."""
+    low, high = float(low), float(high)
+    span = high - low
+    if not np.isfinite(span):
+        return -1.0, 1.0
+    if span <= 1e-12 * max(1.0, abs(low), abs(high)):
+        pad = max(0.5, 0.1 * abs(low))
+        return low - pad, high + pad
+    return low - margin * span, high + margin * span
+
+
+def _finite_range(data: ArrayLike) -> tuple[float, float] | None:
+    arr = np.asarray(data, dtype=float)
+    arr = arr[np.isfinite(arr)]
+    if arr.size == 0:
+        return None
+    return float(arr.min()), float(arr.max())
+
+
+def fit_limits(
+    ax: Axes,
+    x: ArrayLike | None = None,
+    y: ArrayLike | None = None,
+    margin: float = 0.12,
+    shrink: float = 0.2,
+) -> bool:
+    """Change the axis limits only when the data leave them (or fill less than ``shrink``).
+
+    Returns True when a limit changed: the caller then needs a full redraw; otherwise a blit
+    is enough. New limits get ``margin`` of the data span as head room, so a drag that goes on
+    in the same direction does not redraw on every mouse move.
+    """
+    changed = False
+    for data, get, set_ in ((x, ax.get_xlim, ax.set_xlim), (y, ax.get_ylim, ax.set_ylim)):
+        if data is None:
+            continue
+        found = _finite_range(data)
+        if found is None:
+            continue
+        low, high = found
+        lim_low, lim_high = get()
+        span = lim_high - lim_low
+        leaves = low < lim_low or high > lim_high
+        too_small = (high - low) < shrink * span and span > 0
+        if leaves or too_small:
+            set_(*padded_limits(low, high, margin))
+            changed = True
+    return changed
+
+
+class PiecewiseSamples:
+    """Sample times that follow the key segments, for drawing functions that jump at keys.
+
+    Each segment ``[times[i], times[i+1]]`` gets its share of ``total`` samples, its two ends
+    pulled inside by a hair, so a derivative that jumps at a key is evaluated on the correct
+    side. ``gapped(y)`` inserts a NaN between segments, so a jump shows as a gap instead of a
+    steep line; a C1 (or C2) curve's pieces meet at the keys.
+    """
+
+    def __init__(self, times: ArrayLike, total: int = 360):
+        times = np.asarray(times, dtype=float)
+        pieces = []
+        count = max(4, int(total) // max(1, times.size - 1))
+        for start, end in zip(times[:-1], times[1:], strict=True):
+            hair = 1e-9 * (end - start)
+            pieces.append(np.linspace(start + hair, end - hair, count))
+        self.times = np.concatenate(pieces)
+        self.count = count
+        self.segments = times.size - 1
+        self._gaps = np.arange(1, self.segments) * count
+
+    def gapped(self, values: ArrayLike) -> np.ndarray:
+        """``values`` (one per sample, any trailing shape) with a NaN row between segments."""
+        values = np.asarray(values, dtype=float)
+        return np.insert(values, self._gaps, np.nan, axis=0)
+
+    @property
+    def gapped_times(self) -> np.ndarray:
+        return self.gapped(self.times)
+
+
+class KeyLines:
+    """Thin vertical lines at the key times, spanning the whole height of an axes.
+
+    The lines live in x-data / y-axes coordinates, so they never depend on the y limits.
+    ``set_times`` moves them in place (an animated artist for a ``Blitter``).
+    """
+
+    def __init__(self, ax: Axes, times: ArrayLike, color: str = "#999999", **style):
+        style = {"linewidths": 0.8, "linestyles": (0, (3, 3)), "zorder": 1.5, **style}
+        self.axes = ax
+        self.collection = LineCollection([], colors=color, transform=ax.get_xaxis_transform(), **style)
+        ax.add_collection(self.collection, autolim=False)
+        self.set_times(times)
+
+    def set_times(self, times: ArrayLike) -> None:
+        times = np.asarray(times, dtype=float).ravel()
+        segments = np.zeros((times.size, 2, 2))
+        segments[:, :, 0] = times[:, None]
+        segments[:, 1, 1] = 1.0
+        self.collection.set_segments(segments)
+
+
+def axes_span(ax: Axes, color: str = COLORS["shade"], alpha: float = 0.45, **style):
+    """A full-height shaded band ``[x0, x1]`` (x in data, y in axes units); see ``set_span``."""
+    from matplotlib.patches import Rectangle
+
+    band = Rectangle(
+        (0.0, 0.0), 0.0, 1.0, transform=ax.get_xaxis_transform(), facecolor=color, alpha=alpha,
+        edgecolor="none", zorder=0.5, **style,
+    )
+    ax.add_patch(band)
+    band.set_visible(False)
+    return band
+
+
+def set_span(band, x0: float | None, x1: float | None) -> None:
+    """Show the band over ``[x0, x1]``, or hide it when ``x0`` is None."""
+    if x0 is None or x1 is None:
+        band.set_visible(False)
+        return
+    band.set_x(float(x0))
+    band.set_width(float(x1) - float(x0))
+    band.set_visible(True)
+
+
+def pixel_distance(ax: Axes, points: ArrayLike, x_pixel: float, y_pixel: float) -> np.ndarray:
+    """Distance in display pixels from ``(x_pixel, y_pixel)`` to each data point (k, 2)."""
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    if points.size == 0:
+        return np.empty(0)
+    screen = ax.transData.transform(points)
+    return np.hypot(screen[:, 0] - x_pixel, screen[:, 1] - y_pixel)
+
+
+# -- static figures for the notebooks -------------------------------------------------------
+
+
+def _curves():
+    from . import curves
+
+    return curves
+
+
+def _mark_keys(ax: Axes, times, values, **style) -> None:
+    style = {"color": COLORS["key"], "s": 26, "zorder": 5, **style}
+    ax.scatter(times, values, **style)
+
+
+def linear_figure(
+    times: ArrayLike, values: ArrayLike, points: ArrayLike, t: float | None = None
+) -> Figure:
+    """Linear interpolation in 1D (a value over time) and 2D (a point in the plane).
+
+    ``P(u) = (1 - u) P_i + u P_{i+1}`` with ``u = (t - t_i) / (t_{i+1} - t_i)``; with ``t``
+    given, the segment holding it and its local parameter u are marked.
+    """
+    curves = _curves()
+    times = np.asarray(times, dtype=float)
+    line1 = curves.Linear(times, values)
+    line2 = curves.Linear(times, points)
+    grid = np.linspace(times[0], times[-1], 300)
+    with lesson_style():
+        fig = _static_figure((8.0, 3.2))
+        ax1, ax2 = fig.subplots(1, 2)
+        ax1.plot(grid, line1(grid), color=COLORS["curve"])
+        _mark_keys(ax1, times, line1(times))
+        style_axes(ax1, "1D: a value over time", "time t", "P(t)")
+        xy = line2(grid)
+        ax2.plot(xy[:, 0], xy[:, 1], color=COLORS["curve"])
+        keys = line2(times)
+        _mark_keys(ax2, keys[:, 0], keys[:, 1])
+        for i, (x, y) in enumerate(keys):
+            ax2.annotate(f"P{i} (t={times[i]:g})", (x, y), textcoords="offset points",
+                         xytext=(4, 4), fontsize=7)
+        style_axes(ax2, "2D: a point in the plane", "x", "y")
+        ax2.set_aspect("equal", adjustable="datalim")
+        if t is not None:
+            index, u = line1.segment(t)
+            index, u = int(index), float(u)
+            ax1.axvspan(times[index], times[index + 1], color=COLORS["shade"], alpha=0.4)
+            ax1.plot([t], [line1(t)], "o", color=COLORS["segment"], zorder=6)
+            ax1.annotate(f"segment {index}, u = {u:.2f}", (t, float(line1(t))),
+                         textcoords="offset points", xytext=(6, -12), fontsize=7)
+            p = line2(t)
+            ax2.plot(*keys[index:index + 2].T, color=COLORS["segment"], linewidth=3, alpha=0.6)
+            ax2.plot([p[0]], [p[1]], "o", color=COLORS["segment"], zorder=6)
+    return fig
+
+
+def hermite_basis_figure() -> Figure:
+    """The four Hermite basis functions H0..H3 on [0, 1] with their boundary values/slopes."""
+    curves = _curves()
+    u = np.linspace(0.0, 1.0, 201)
+    basis = curves.hermite_basis(u)
+    labels = ("$H_0 = 2u^3-3u^2+1$", "$H_1 = u^3-2u^2+u$", "$H_2 = u^3-u^2$",
+              "$H_3 = -2u^3+3u^2$")
+    with lesson_style():
+        fig = _static_figure((5.6, 3.2))
+        ax = fig.subplots()
+        for k in range(4):
+            ax.plot(u, basis[:, k], color=BASIS_COLORS[k], label=labels[k])
+        style_axes(ax, "Hermite basis functions", "local parameter u", "$H_i(u)$")
+        ax.legend(loc="center left", bbox_to_anchor=(1.0, 0.5))
+        ax.set_xlim(-0.02, 1.02)
+    return fig
+
+
+def tangent_length_figure(
+    times: ArrayLike = (0.0, 1.0), values: ArrayLike = ((0.0, 0.0), (1.0, 0.0)),
+    tangents: ArrayLike = ((1.0, 1.5), (1.0, -1.5)), scales: Sequence[float] = (0.5, 1, 2, 4),
+) -> Figure:
+    """Same tangent directions, different lengths: a 2D Hermite segment for each scale."""
+    curves = _curves()
+    times = np.asarray(times, dtype=float)
+    values = np.asarray(values, dtype=float)
+    tangents = np.asarray(tangents, dtype=float)
+    grid = np.linspace(times[0], times[-1], 200)
+    cmap = matplotlib.colormaps["viridis"]
+    with lesson_style():
+        fig = _static_figure((5.6, 3.4))
+        ax = fig.subplots()
+        for j, scale in enumerate(scales):
+            curve = curves.Hermite(times, values, scale * tangents)
+            xy = curve(grid)
+            color = cmap(j / max(1, len(scales) - 1) * 0.85)
+            ax.plot(xy[:, 0], xy[:, 1], color=color, label=f"tangents x {scale:g}")
+        for point, tangent in zip(values, tangents, strict=True):
+            ax.annotate("", point + 0.25 * tangent, point,
+                        arrowprops={"arrowstyle": "->", "color": COLORS["tangent"]})
+        _mark_keys(ax, values[:, 0], values[:, 1])
+        style_axes(ax, "Longer tangents pull the curve further along them", "x", "y")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.legend(loc="upper right")
+    return fig
+
+
+def catmull_rom_figure(times: ArrayLike, values: ArrayLike) -> Figure:
+    """Catmull-Rom: each key's tangent is parallel to the chord between its two neighbours."""
+    curves = _curves()
+    times = np.asarray(times, dtype=float)
+    values = np.asarray(values, dtype=float)
+    curve = curves.CatmullRom(times, values)
+    grid = np.linspace(times[0], times[-1], 400)
+    tangents = np.asarray(curve.tangents, dtype=float).reshape(times.size)
+    reach = 0.3 * float(np.min(np.diff(times)))
+    with lesson_style():
+        fig = _static_figure((6.4, 3.2))
+        ax = fig.subplots()
+        ax.plot(grid, curve(grid), color=COLORS["curve"], label="Catmull-Rom")
+        ax.plot(times, values, color=COLORS["polygon"], linewidth=0.8, linestyle=":",
+                label="keys joined")
+        for i in range(1, times.size - 1):
+            ax.plot(times[[i - 1, i + 1]], values[[i - 1, i + 1]], color=COLORS["tangent"],
+                    linewidth=0.7, linestyle="--", alpha=0.7)
+        ax.quiver(times, values, np.full(times.size, reach), reach * tangents, angles="xy",
+                  scale_units="xy", scale=1, color=COLORS["tangent"], width=0.005, zorder=4,
+                  label="tangent $P'_i$")
+        _mark_keys(ax, times, values)
+        style_axes(ax, "Tangents by finite differences (dashed: the chord they copy)",
+                   "time t", "P(t)")
+        ax.legend(loc="best")
+    return fig
+
+
+def runge_figure(counts: Sequence[int] = (5, 9, 13)) -> Figure:
+    """The interpolating polynomial of 1/(1+25x^2) at equally spaced keys, for a few counts."""
+    curves = _curves()
+    x = np.linspace(-1.0, 1.0, 400)
+    cmap = matplotlib.colormaps["plasma"]
+    with lesson_style():
+        fig = _static_figure((6.0, 3.4))
+        ax = fig.subplots()
+        ax.plot(x, 1.0 / (1.0 + 25.0 * x**2), color="black", linewidth=2.2, alpha=0.35,
+                label="$f(x) = 1/(1+25x^2)$")
+        for j, count in enumerate(counts):
+            keys = np.linspace(-1.0, 1.0, count)
+            poly = curves.Polynomial(keys, 1.0 / (1.0 + 25.0 * keys**2))
+            color = cmap(0.15 + 0.7 * j / max(1, len(counts) - 1))
+            ax.plot(x, poly(x), color=color, label=f"{count} keys")
+            ax.plot(keys, poly(keys), "o", color=color, markersize=3)
+        style_axes(ax, "Runge: more equally spaced keys, wilder oscillation at the ends",
+                   "x", "P(x)")
+        ax.set_ylim(-1.0, 2.2)
+        ax.legend(loc="upper center", ncols=2)
+    return fig
+
+
+def de_casteljau_figure(points: ArrayLike, u: float = 0.4) -> Figure:
+    """De Casteljau's construction at one u: each level in its own colour, then the point."""
+    curves = _curves()
+    points = np.asarray(points, dtype=float)
+    levels = curves.de_casteljau(points, u)
+    grid = np.linspace(0.0, 1.0, 300)
+    xy = curves.Bezier(points)(grid)
+    with lesson_style():
+        fig = _static_figure((5.2, 3.6))
+        ax = fig.subplots()
+        ax.plot(xy[:, 0], xy[:, 1], color=COLORS["curve"], label="Bezier curve")
+        for k, level in enumerate(levels[:-1]):
+            level = np.asarray(level).reshape(-1, 2)
+            color = LEVEL_COLORS[k % len(LEVEL_COLORS)]
+            ax.plot(level[:, 0], level[:, 1], "o-", color=color, markersize=4, linewidth=1,
+                    label="control polygon" if k == 0 else f"level {k}")
+        point = np.asarray(levels[-1]).reshape(-1, 2)[0]
+        ax.plot([point[0]], [point[1]], "o", color=COLORS["key"], markersize=7, zorder=6,
+                label=f"P(u = {u:g})")
+        style_axes(ax, f"de Casteljau at u = {u:g}", "x", "y")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.legend(loc="best")
+    return fig
+
+
+def continuity_figure(times: ArrayLike, values: ArrayLike) -> Figure:
+    """Position, velocity and acceleration of Linear, Catmull-Rom and a cubic B-spline.
+
+    Columns are the methods, rows the derivatives of order 0, 1, 2, keys as dashed lines: a
+    jump in a row means the curve is not continuous in that derivative at the key.
+    """
+    curves = _curves()
+    times = np.asarray(times, dtype=float)
+    values = np.asarray(values, dtype=float)
+    samples = PiecewiseSamples(times, 360)
+    methods = (
+        ("Linear (C0)", curves.Linear(times, values), times),
+        ("Catmull-Rom (C1)", curves.CatmullRom(times, values), times),
+    )
+    spline = curves.BSpline(np.column_stack([times, values]), degree=3)
+    knots = np.unique(np.asarray(spline.knots, dtype=float))
+    with lesson_style():
+        fig = _static_figure((8.0, 4.6))
+        axes = fig.subplots(3, 3, sharex="col")
+        names = ("position", "velocity", "acceleration")
+        for col, (title, curve, keys) in enumerate(methods):
+            for order in range(3):
+                ax = axes[order, col]
+                y = curve(samples.times) if order == 0 else curve.derivative(samples.times, order)
+                ax.plot(samples.gapped_times, samples.gapped(y), color=COLORS["curve"])
+                for key in keys:
+                    ax.axvline(key, color="#999999", linewidth=0.7, linestyle="--")
+                style_axes(ax, title if order == 0 else None,
+                           "time t" if order == 2 else None, names[order] if col == 0 else None)
+        knot_samples = PiecewiseSamples(knots, 360)
+        for order in range(3):
+            ax = axes[order, 2]
+            u = knot_samples.times
+            y = spline(u)[:, 1] if order == 0 else spline.derivative(u, order)[:, 1]
+            ax.plot(knot_samples.gapped_times, knot_samples.gapped(y), color=COLORS["curve"])
+            for knot in knots:
+                ax.axvline(knot, color="#999999", linewidth=0.7, linestyle="--")
+            style_axes(ax, "cubic B-spline (C2), y over u" if order == 0 else None,
+                       "parameter u (knots dashed)" if order == 2 else None)
+    return fig
+
+
+class DerivativeAxes:
+    """One axes that shows a derivative (velocity, acceleration) over time or u.
+
+    ``set_data(x, y)`` takes already gapped samples (see ``PiecewiseSamples``), one line per
+    column of ``y``; the keys are dashed vertical lines (``keys``), ``cursor`` marks the current
+    time. All its artists move (``artists`` for a ``Blitter``); ``fit()`` grows the y limits
+    when the data leave them and says whether a full redraw is due.
+    """
+
+    def __init__(
+        self,
+        ax: Axes,
+        colors: Sequence[str] = (COLORS["velocity"],),
+        labels: Sequence[str | None] = (None,),
+        key_times: ArrayLike = (),
+        linestyles: Sequence[str] | None = None,
+    ):
+        self.axes = ax
+        linestyles = linestyles or ["-"] * len(colors)
+        self.lines = [
+            ax.plot([], [], color=color, label=label, linestyle=style, linewidth=1.4)[0]
+            for color, label, style in zip(colors, labels, linestyles, strict=True)
+        ]
+        self.keys = KeyLines(ax, key_times)
+        self.cursor = ax.axvline(0.0, color=COLORS["cursor"], linewidth=1.0, alpha=0.8)
+        ax.axhline(0.0, color="#444444", linewidth=0.6, alpha=0.6)
+
+    @property
+    def artists(self) -> list[Artist]:
+        return [self.keys.collection, *self.lines, self.cursor]
+
+    def set_data(self, x: ArrayLike, y: ArrayLike) -> None:
+        y = np.asarray(y, dtype=float)
+        columns = y.reshape(y.shape[0], -1)
+        for line, column in zip(self.lines, columns.T, strict=False):
+            line.set_data(x, column)
+
+    def set_cursor(self, x: float) -> None:
+        self.cursor.set_xdata([x, x])
+
+    def fit(self, x: ArrayLike | None = None) -> bool:
+        ys = [line.get_ydata() for line in self.lines if line.get_visible()]
+        y = np.concatenate([np.asarray(v, dtype=float) for v in ys]) if ys else None
+        return fit_limits(self.axes, x=x, y=y)

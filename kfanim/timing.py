@@ -1,3 +1,267 @@
-"""Placeholder while the module is written (replaced before landing)."""
+"""Timing: ease-in / ease-out curves, and re-parametrisation by arc length.
 
-__all__: list[str] = []
+Easing curves map normalized time ``u`` in [0, 1] to ``E(u)`` in [0, 1] with ``E(0) = 0``,
+``E(1) = 1`` and ``E`` non-decreasing; they change *when* an object is where, not *where* it
+goes. "ease-in" starts at speed 0, "ease-out" stops at speed 0, "ease-in-out" does both.
+The cubic ones are Hermite segments (``kfanim.curves.hermite_basis``) with end slopes 0 or 1;
+the sine ones are pieces of a cosine.
+
+``ArcLength(curve)`` tabulates ``s(t) = integral |P'(t)| dt`` and inverts it, so
+``curve(arc.constant_speed_times(n))`` are n points equally far apart along the path: the
+object moves at constant speed.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ._validate import as_float_array, check_finite, check_parameter
+
+__all__ = [
+    "Easing",
+    "EASINGS",
+    "ease_in",
+    "ease_out",
+    "ease_in_out",
+    "sine_in",
+    "sine_out",
+    "sine_in_out",
+    "ease",
+    "retime",
+    "ArcLength",
+]
+
+
+class Easing:
+    """An easing curve ``E(u)`` on [0, 1]: ``easing(u)`` and ``easing.derivative(u)``.
+
+    ``u`` must lie in [0, 1] (scalar or array); ``formula`` is the LaTeX of ``E``.
+    """
+
+    def __init__(self, name: str, function: Callable, derivative: Callable, formula: str):
+        self.name = name
+        self._function = function
+        self._derivative = derivative
+        self.formula = formula
+
+    def __call__(self, u: ArrayLike) -> np.ndarray:
+        u = check_parameter("u", u)
+        return self._function(u)
+
+    def derivative(self, u: ArrayLike) -> np.ndarray:
+        """dE/du."""
+        u = check_parameter("u", u)
+        return self._derivative(u)
+
+    def __repr__(self) -> str:
+        return f"Easing({self.name!r}: E(u) = {self.formula})"
+
+
+half_pi = math.pi / 2
+
+linear = Easing("linear", lambda u: u * 1.0, lambda u: np.ones_like(u * 1.0), "u")
+# Hermite: E(0) = 0, E(1) = 1, E'(0) = 0, E'(1) = 1  ->  H2 + H3 = 2u^2 - u^3
+ease_in = Easing(
+    "ease-in", lambda u: u * u * (2.0 - u), lambda u: u * (4.0 - 3.0 * u), "2u^2 - u^3"
+)
+# E'(0) = 1, E'(1) = 0  ->  H1 + H3 = u + u^2 - u^3  (= 1 - ease_in(1 - u))
+ease_out = Easing(
+    "ease-out",
+    lambda u: u * (1.0 + u - u * u),
+    lambda u: 1.0 + 2.0 * u - 3.0 * u * u,
+    "u + u^2 - u^3",
+)
+# E'(0) = E'(1) = 0  ->  H3 = 3u^2 - 2u^3 (smoothstep)
+ease_in_out = Easing(
+    "ease-in-out", lambda u: u * u * (3.0 - 2.0 * u), lambda u: 6.0 * u * (1.0 - u), "3u^2 - 2u^3"
+)
+sine_in = Easing(
+    "sine-in",
+    lambda u: 1.0 - np.cos(half_pi * u),
+    lambda u: half_pi * np.sin(half_pi * u),
+    r"1 - \cos(\pi u / 2)",
+)
+sine_out = Easing(
+    "sine-out",
+    lambda u: np.sin(half_pi * u),
+    lambda u: half_pi * np.cos(half_pi * u),
+    r"\sin(\pi u / 2)",
+)
+sine_in_out = Easing(
+    "sine-in-out",
+    lambda u: 0.5 * (1.0 - np.cos(math.pi * u)),
+    lambda u: half_pi * np.sin(math.pi * u),
+    r"(1 - \cos(\pi u)) / 2",
+)
+del half_pi
+
+#: Every easing curve by name.
+EASINGS = {
+    e.name: e for e in (linear, ease_in, ease_out, ease_in_out, sine_in, sine_out, sine_in_out)
+}
+
+
+def _easing(easing: str | Easing) -> Easing:
+    if isinstance(easing, Easing):
+        return easing
+    if easing not in EASINGS:
+        names = ", ".join(repr(n) for n in EASINGS)
+        raise ValueError(f"easing must be one of {names}; got {easing!r}")
+    return EASINGS[easing]
+
+
+def ease(u: ArrayLike, easing: str | Easing = "ease-in-out") -> np.ndarray:
+    """``E(u)`` for the easing curve named ``easing`` (see ``EASINGS``)."""
+    return _easing(easing)(u)
+
+
+def retime(
+    t: ArrayLike, start: float, end: float, easing: str | Easing = "ease-in-out"
+) -> np.ndarray:
+    """Eased time: ``start + (end - start) E((t - start) / (end - start))`` on [start, end].
+
+    Outside [start, end] ``t`` is held at the nearer end (like a track outside its keys).
+    Evaluate a track at ``retime(t, t_i, t_j)`` to ease its motion between two times.
+    """
+    if not (math.isfinite(start) and math.isfinite(end) and end > start):
+        raise ValueError(f"end must be > start (both finite); got start = {start!r}, end = {end!r}")
+    t = check_finite("t", as_float_array("t", t))
+    u = np.clip((t - start) / (end - start), 0.0, 1.0)
+    return start + (end - start) * _easing(easing)(u)
+
+
+# --------------------------------------------------------------------------------------------
+# arc length
+# --------------------------------------------------------------------------------------------
+def _curve_domain(curve, t0, t1) -> tuple[float, float]:
+    if t0 is None or t1 is None:
+        domain = getattr(curve, "domain", None)
+        if domain is None:
+            times = getattr(curve, "times", None)
+            domain = (times[0], times[-1]) if times is not None else (0.0, 1.0)
+        t0 = domain[0] if t0 is None else t0
+        t1 = domain[1] if t1 is None else t1
+    t0, t1 = float(t0), float(t1)
+    if not (math.isfinite(t0) and math.isfinite(t1) and t1 > t0):
+        raise ValueError(f"t1 must be > t0 (both finite); got t0 = {t0!r}, t1 = {t1!r}")
+    return t0, t1
+
+
+def _as_points(values: np.ndarray, count: int) -> np.ndarray:
+    """Curve values as (m, d) points (scalar curves: d = 1)."""
+    return np.asarray(values, dtype=float).reshape(count, -1)
+
+
+class ArcLength:
+    """The arc length ``s(t) = integral_{t0}^{t} |P'(tau)| dtau`` of a curve, and its inverse.
+
+    ``curve`` is anything with ``curve(t) -> (m,) or (m, d)`` for an array t (every
+    ``kfanim.curves`` curve, a vector ``Track``); ``t0``, ``t1`` default to its ``domain``
+    (or key ``times``, or [0, 1]). The table holds ``s`` at ``samples + 1`` equally spaced
+    times: with ``curve.derivative`` by composite Simpson on every interval,
+    ``h/6 (|P'(t_k)| + 4 |P'(t_k + h/2)| + |P'(t_k + h)|)`` (``method = "simpson"``),
+    otherwise by the sum of chord lengths ``|P(t_{k+1}) - P(t_k)|`` (``method = "chords"``).
+
+    ``time_at(s)`` inverts the table by linear interpolation, then takes ``refine`` Newton
+    steps ``t <- t - (s(t) - s) / |P'(t)|`` (Simpson method only).
+    """
+
+    def __init__(
+        self,
+        curve,
+        t0: float | None = None,
+        t1: float | None = None,
+        samples: int = 2048,
+        refine: int = 2,
+    ):
+        if isinstance(samples, bool) or not isinstance(samples, int | np.integer) or samples < 2:
+            raise ValueError(f"samples must be an integer >= 2; got samples = {samples!r}")
+        if isinstance(refine, bool) or not isinstance(refine, int | np.integer) or refine < 0:
+            raise ValueError(f"refine must be an integer >= 0; got refine = {refine!r}")
+        self.curve = curve
+        self.t0, self.t1 = _curve_domain(curve, t0, t1)
+        self.samples = int(samples)
+        self.refine = int(refine)
+        self.method = "simpson" if callable(getattr(curve, "derivative", None)) else "chords"
+        self.times = np.linspace(self.t0, self.t1, self.samples + 1)
+        self.step = (self.t1 - self.t0) / self.samples
+        if self.method == "simpson":
+            middles = self.times[:-1] + 0.5 * self.step
+            speeds = self.speed(np.concatenate([self.times, middles]))
+            ends, mids = speeds[: self.times.size], speeds[self.times.size :]
+            pieces = self.step / 6.0 * (ends[:-1] + 4.0 * mids + ends[1:])
+        else:
+            points = self._points(self.times)
+            pieces = np.linalg.norm(np.diff(points, axis=0), axis=1)
+        self.lengths = np.concatenate([[0.0], np.cumsum(pieces)])
+        self.lengths.flags.writeable = False
+        self.times.flags.writeable = False
+
+    @property
+    def length(self) -> float:
+        """The whole arc length ``s(t1)``."""
+        return float(self.lengths[-1])
+
+    def _points(self, t: np.ndarray) -> np.ndarray:
+        return _as_points(self.curve(t), t.size)
+
+    def speed(self, t: ArrayLike) -> np.ndarray:
+        """``|P'(t)|`` (needs ``curve.derivative``)."""
+        t = check_finite("t", as_float_array("t", t))
+        flat = t.ravel()
+        velocity = _as_points(self.curve.derivative(flat), flat.size)
+        return np.linalg.norm(velocity, axis=1).reshape(t.shape)
+
+    def _times_checked(self, t: ArrayLike) -> np.ndarray:
+        return check_parameter("t", t, self.t0, self.t1)
+
+    def length_at(self, t: ArrayLike) -> np.ndarray:
+        """``s(t)`` for t in [t0, t1]: the table, plus the piece from the table time below t."""
+        t = self._times_checked(t)
+        flat = np.atleast_1d(t)
+        index = np.clip(np.searchsorted(self.times, flat, "right") - 1, 0, self.samples - 1)
+        start = self.times[index]
+        if self.method == "simpson":
+            h = flat - start
+            f = self.speed(np.concatenate([start, start + 0.5 * h, flat])).reshape(3, -1)
+            piece = h / 6.0 * (f[0] + 4.0 * f[1] + f[2])
+        else:
+            both = self._points(np.concatenate([start, flat]))
+            piece = np.linalg.norm(both[flat.size :] - both[: flat.size], axis=1)
+        result = self.lengths[index] + piece
+        return result.reshape(t.shape)[()] if t.ndim == 0 else result
+
+    def time_at(self, s: ArrayLike) -> np.ndarray:
+        """The time ``t`` with ``s(t) = s``, for s in [0, length] (scalar or array)."""
+        s = check_parameter("s", s, 0.0, self.length)
+        flat = np.atleast_1d(s).astype(float)
+        t = np.interp(flat, self.lengths, self.times)
+        if self.method == "simpson" and self.refine:
+            index = np.clip(np.searchsorted(self.lengths, flat, "right") - 1, 0, self.samples - 1)
+            low, high = self.times[index], self.times[index + 1]
+            for _ in range(self.refine):
+                error = self.length_at(t) - flat
+                speed = self.speed(t)
+                moving = speed > 1e-300
+                step = np.where(moving, error / np.where(moving, speed, 1.0), 0.0)
+                t = np.clip(t - step, low, high)
+        return t.reshape(s.shape)[()] if s.ndim == 0 else t
+
+    def constant_speed_times(self, n: int) -> np.ndarray:
+        """n times (t0 first, t1 last) at which the curve's points are equally far apart
+        along the path: evaluating ``curve`` there moves it at constant speed."""
+        if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 2:
+            raise ValueError(f"n must be an integer >= 2; got n = {n!r}")
+        times = self.time_at(np.linspace(0.0, self.length, int(n)))
+        times[0], times[-1] = self.t0, self.t1
+        return times
+
+    def __repr__(self) -> str:
+        return (
+            f"ArcLength(length {self.length:.6g} over t in [{self.t0:g}, {self.t1:g}], "
+            f"{self.samples} samples, {self.method})"
+        )

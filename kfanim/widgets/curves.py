@@ -1,3 +1,1545 @@
-"""Placeholder while the module is written (replaced before landing)."""
+"""The explorers of lessons 01-04: avars on a timeline, local and global interpolation.
 
-__all__: list[str] = []
+Each explorer is one class (state + ``update()``) and a factory function that a notebook calls
+as the last expression of a cell, e.g. ``kf.widgets.hermite_explorer()``. The figure is built
+once (``kfanim.plot.new_figure``); ``update()`` sets artist data in place and blits
+(``kfanim.plot.Blitter``); only a change of axis limits costs a full redraw. Every number shown
+is computed by :mod:`kfanim.curves`. Every callback is ``@guarded``: a bad state (say, a key
+dragged past its neighbour) shows the core's message in ``explorer.status`` and keeps the last
+good state.
+
+Under every curve explorer its velocity (and, where it tells something, acceleration) is drawn
+over time with the keys as dashed lines, so C0 / C1 / C2 continuity at the keys can be seen.
+
+Controls are in ``explorer.controls`` (name -> ipywidget) and the moving artists in
+``explorer.artists`` (name -> matplotlib artist), which is what the tests and benchmarks use.
+"""
+
+from __future__ import annotations
+
+import html
+from contextlib import contextmanager
+
+import ipywidgets as widgets
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .. import curves, plot
+from .._validate import check_choice, check_parameter
+from ..plot import BASIS_COLORS, COLORS, LEVEL_COLORS
+from ._base import Explorer, guarded
+
+__all__ = [
+    "AvarsExplorer",
+    "avars_explorer",
+    "LinearExplorer",
+    "linear_explorer",
+    "HermiteExplorer",
+    "hermite_explorer",
+    "CatmullRomExplorer",
+    "catmull_rom_explorer",
+    "PolynomialExplorer",
+    "polynomial_explorer",
+    "BezierExplorer",
+    "bezier_explorer",
+    "BSplineExplorer",
+    "bspline_explorer",
+    "LocalGlobalExplorer",
+    "local_global_explorer",
+]
+
+DPI = 80  # small canvases: fast blits, room for the controls
+SAMPLES = 360  # samples per drawn curve
+DRAG_RADIUS = 10.0  # pixels: how close a press must be to a handle to pick it
+
+
+# -- small helpers ------------------------------------------------------------------------
+
+
+def _num(x: float, digits: int = 3) -> str:
+    """A number for display: rounded, never '-0.000'."""
+    return f"{round(float(x), digits) + 0.0:.{digits}f}"
+
+
+def _float_slider(description, value, low, high, step=0.01, fmt=".2f", width="320px"):
+    return widgets.FloatSlider(
+        value=float(value),
+        min=float(low),
+        max=float(high),
+        step=step,
+        description=description,
+        readout_format=fmt,
+        continuous_update=True,
+        layout=widgets.Layout(width=width),
+        style={"description_width": "100px"},
+    )
+
+
+def _int_slider(description, value, low, high, width="320px"):
+    return widgets.IntSlider(
+        value=int(value),
+        min=int(low),
+        max=int(high),
+        description=description,
+        continuous_update=True,
+        layout=widgets.Layout(width=width),
+        style={"description_width": "100px"},
+    )
+
+
+def _dropdown(description, options, value, width="220px"):
+    return widgets.Dropdown(
+        options=options,
+        value=value,
+        description=description,
+        layout=widgets.Layout(width=width),
+        style={"description_width": "60px"},
+    )
+
+
+def _one_dimensional(name: str, curve) -> None:
+    if np.ndim(curve.values) != 1:
+        raise ValueError(
+            f"{name} must hold one number per key (shape (n,)) for this explorer; "
+            f"got shape {np.shape(curve.values)}"
+        )
+
+
+def _planar(name: str, points: ArrayLike) -> np.ndarray:
+    array = np.asarray(points, dtype=float)
+    if array.ndim != 2 or array.shape[1] != 2:
+        raise ValueError(f"{name} must have shape (n, 2) (points in the plane); got {array.shape}")
+    return array
+
+
+def _span_range(steps: np.ndarray, low: float, high: float, room: float = 0.5):
+    """Slider bounds around [low, high] with ``room`` of its span on both sides."""
+    span = max(high - low, 1.0)
+    low, high = low - room * span, high + room * span
+    step = 10.0 ** np.floor(np.log10(span / 100.0))
+    return float(np.floor(low / step) * step), float(np.ceil(high / step) * step), float(step)
+
+
+# -- the common frame ---------------------------------------------------------------------
+
+
+class _FigureExplorer(Explorer):
+    """One figure, its Blitter, named controls and artists, and a way to set controls quietly."""
+
+    figsize: tuple[float, float] = (7.5, 5.0)
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.controls: dict[str, widgets.Widget] = {}
+        self.artists: dict[str, object] = {}
+        self._quiet_depth = 0
+        with plot.lesson_style():
+            self.figure = plot.new_figure(self.figsize, dpi=DPI)
+        self.blitter: plot.Blitter | None = None
+
+    @contextmanager
+    def _quietly(self):
+        """Change controls from code without running their callbacks."""
+        self._quiet_depth += 1
+        try:
+            yield
+        finally:
+            self._quiet_depth -= 1
+
+    @property
+    def _quiet(self) -> bool:
+        return self._quiet_depth > 0
+
+    def _control(self, name: str, widget: widgets.Widget, handler) -> widgets.Widget:
+        self.controls[name] = widget
+        widget.observe(handler, names="value")
+        return widget
+
+    def _show_on(self, name: str, value) -> None:
+        """Show ``value`` on a control (widening a slider when needed), without its callback."""
+        widget = self.controls[name]
+        with self._quietly():
+            if isinstance(widget, widgets.FloatSlider | widgets.IntSlider):
+                if value < widget.min:
+                    widget.min = value
+                if value > widget.max:
+                    widget.max = value
+            widget.value = value
+
+    def _finish(self, moving, rows) -> None:
+        """Create the Blitter and the view, then draw the first state (a full draw)."""
+        self.blitter = plot.Blitter(self.figure, moving)
+        self.view = widgets.VBox([*rows, self.figure.canvas, self.status])
+        self.update(full=True)
+
+    def _draw(self, full: bool) -> None:
+        if full:
+            self.blitter.full_redraw()
+        else:
+            self.blitter.update()
+
+    def _good_state(self) -> None:
+        """A change went through: an old error message no longer applies."""
+        if self.last_error is not None:
+            self.clear_message()
+
+    def update(self, full: bool = False) -> None:  # pragma: no cover - every explorer has one
+        raise NotImplementedError
+
+
+class _MouseDrag:
+    """Mouse dragging for an explorer: press picks the nearest handle, motion moves it.
+
+    Subclasses give ``_handles()`` -> list of ``(kind, axes, points (k, 2))`` in data
+    coordinates and ``_dragged(kind, index, x, y)``; ``_picked(kind, index)`` is optional.
+    """
+
+    _drag: tuple | None = None
+
+    def _connect_mouse(self) -> None:
+        canvas = self.figure.canvas
+        canvas.mpl_connect("button_press_event", self._on_press)
+        canvas.mpl_connect("motion_notify_event", self._on_motion)
+        canvas.mpl_connect("button_release_event", self._on_release)
+
+    def _handles(self) -> list:
+        return []
+
+    def _picked(self, kind: str, index: int) -> None:
+        pass
+
+    def pick(self, x_pixel: float, y_pixel: float):
+        """``(kind, index, axes)`` of the handle nearest to a pixel, within DRAG_RADIUS."""
+        best = None
+        for kind, ax, points in self._handles():
+            if not ax.bbox.contains(x_pixel, y_pixel):
+                continue
+            distance = plot.pixel_distance(ax, points, x_pixel, y_pixel)
+            if distance.size == 0:
+                continue
+            index = int(np.argmin(distance))
+            if distance[index] <= DRAG_RADIUS and (best is None or distance[index] < best[0]):
+                best = (float(distance[index]), kind, index, ax)
+        return None if best is None else best[1:]
+
+    @guarded
+    def _on_press(self, event) -> None:
+        if event.button != 1:
+            return
+        self._drag = self.pick(event.x, event.y)
+        if self._drag is not None:
+            self._picked(self._drag[0], self._drag[1])
+
+    @guarded
+    def _on_motion(self, event) -> None:
+        if self._drag is None:
+            return
+        kind, index, ax = self._drag
+        x, y = ax.transData.inverted().transform((event.x, event.y))
+        self._dragged(kind, index, float(x), float(y))
+
+    @guarded
+    def _on_release(self, event) -> None:
+        self._drag = None
+
+
+# =========================================================================================
+# 02: linear interpolation in 1D and 2D
+# =========================================================================================
+
+
+class LinearExplorer(_FigureExplorer):
+    """Linear interpolation of a value (1D) and of a point (2D) at one time slider.
+
+    Shows which segment holds t, its local parameter ``u = (t - t_i)/(t_{i+1} - t_i)`` and
+    ``P = (1 - u) P_i + u P_{i+1}``; below, the velocity: constant on each segment, jumping at
+    the keys (linear interpolation is C0, not C1).
+    """
+
+    figsize = (8.0, 4.9)
+
+    def __init__(self, times: ArrayLike, values: ArrayLike, points: ArrayLike, t: float):
+        super().__init__()
+        self.line1 = curves.Linear(times, values)
+        _one_dimensional("values", self.line1)
+        self.line2 = curves.Linear(times, _planar("points", points))
+        self.times = np.asarray(self.line1.times)
+        self.t = float(check_parameter("t", t, self.times[0], self.times[-1]))
+        self.readout = widgets.HTML()
+        with plot.lesson_style():
+            moving = self._build()
+        slider = _float_slider("time t", self.t, self.times[0], self.times[-1], 0.01)
+        self._control("t", slider, self._on_time)
+        self._finish(moving, [widgets.HBox([slider, self.readout])])
+
+    def _build(self) -> list:
+        fig, times = self.figure, self.times
+        grid = fig.add_gridspec(2, 2, height_ratios=[2.1, 1.0], hspace=0.45, wspace=0.25,
+                                left=0.07, right=0.98, top=0.93, bottom=0.1)
+        ax1 = plot.style_axes(fig.add_subplot(grid[0, 0]), "1D: P(t)", None, "value")
+        ax2 = plot.style_axes(fig.add_subplot(grid[0, 1]), "2D: P(t) in the plane", "x", "y")
+        vel1 = plot.style_axes(fig.add_subplot(grid[1, 0], sharex=ax1), None, "time t",
+                               "velocity dP/dt")
+        vel2 = plot.style_axes(fig.add_subplot(grid[1, 1]), None, "time t", "dx/dt, dy/dt")
+        values, points = self.line1(times), self.line2(times)
+        ax1.plot(times, values, color=COLORS["curve"])
+        ax1.plot(times, values, "o", color=COLORS["key"], markersize=6, zorder=5)
+        ax2.plot(points[:, 0], points[:, 1], color=COLORS["curve"])
+        ax2.plot(points[:, 0], points[:, 1], "o", color=COLORS["key"], markersize=6, zorder=5)
+        for i, (x, y) in enumerate(points):
+            ax2.annotate(f"$P_{i}$", (x, y), textcoords="offset points", xytext=(5, 3),
+                         fontsize=8)
+        ax1.set_xlim(*plot.padded_limits(times[0], times[-1], 0.04))
+        ax1.set_ylim(*plot.padded_limits(values.min(), values.max(), 0.15))
+        ax2.set_aspect("equal", adjustable="datalim")
+        ax2.set_xlim(*plot.padded_limits(points[:, 0].min(), points[:, 0].max(), 0.12))
+        ax2.set_ylim(*plot.padded_limits(points[:, 1].min(), points[:, 1].max(), 0.12))
+        self.vel1 = plot.DerivativeAxes(vel1, key_times=times)
+        self.vel2 = plot.DerivativeAxes(vel2, colors=(COLORS["curve"], COLORS["acceleration"]),
+                                        labels=("dx/dt", "dy/dt"), key_times=times)
+        vel2.legend(loc="upper right", ncols=2)
+        samples = plot.PiecewiseSamples(times, SAMPLES)
+        self.vel1.set_data(samples.gapped_times, samples.gapped(self.line1.derivative(samples.times)))
+        self.vel2.set_data(samples.gapped_times, samples.gapped(self.line2.derivative(samples.times)))
+        self.vel1.fit()
+        self.vel2.fit()
+        a = self.artists
+        a["span"] = plot.axes_span(ax1)
+        a["segment1"] = ax1.plot([], [], color=COLORS["segment"], linewidth=4, alpha=0.7)[0]
+        a["segment2"] = ax2.plot([], [], color=COLORS["segment"], linewidth=4, alpha=0.7)[0]
+        a["point1"] = ax1.plot([], [], "o", color=COLORS["segment"], markersize=8, zorder=6)[0]
+        a["point2"] = ax2.plot([], [], "o", color=COLORS["segment"], markersize=8, zorder=6)[0]
+        a["label"] = ax1.text(0.02, 0.96, "", transform=ax1.transAxes, va="top", fontsize=8,
+                              bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"})
+        self.axes = {"1d": ax1, "2d": ax2, "velocity1": vel1, "velocity2": vel2}
+        return [a["span"], a["segment1"], a["segment2"], a["point1"], a["point2"], a["label"],
+                self.vel1.cursor, self.vel2.cursor]
+
+    @guarded
+    def _on_time(self, change) -> None:
+        if self._quiet:
+            return
+        self.t = float(change["new"])
+        self.update()
+
+    def update(self, full: bool = False) -> None:
+        """Draw the segment that holds t, the point P(t) in 1D and 2D, and the cursors."""
+        t, times, a = self.t, self.times, self.artists
+        index, u = self.line1.segment(t)
+        value, point = float(self.line1(t)), self.line2(t)
+        plot.set_span(a["span"], times[index], times[index + 1])
+        a["segment1"].set_data(times[index:index + 2], self.line1(times[index:index + 2]))
+        ends = self.line2(times[index:index + 2])
+        a["segment2"].set_data(ends[:, 0], ends[:, 1])
+        a["point1"].set_data([t], [value])
+        a["point2"].set_data([point[0]], [point[1]])
+        a["label"].set_text(f"t = {t:.2f}: segment {index}, u = {u:.2f}")
+        self.vel1.set_cursor(t)
+        self.vel2.set_cursor(t)
+        self.readout.value = self._formula(index, u, value, point)
+        self._draw(full)
+
+    def _formula(self, index: int, u: float, value: float, point: np.ndarray) -> str:
+        t, times = self.t, self.times
+        p0, p1 = self.line1.values[index], self.line1.values[index + 1]
+        q0, q1 = self.line2.values[index], self.line2.values[index + 1]
+        return (
+            f"<div style='font-family:monospace;font-size:12px;line-height:1.4'>"
+            f"t<sub>{index}</sub> = {_num(times[index], 2)} &le; t = {_num(t, 2)} &le; "
+            f"t<sub>{index + 1}</sub> = {_num(times[index + 1], 2)}<br>"
+            f"u = (t &minus; t<sub>{index}</sub>)/(t<sub>{index + 1}</sub> &minus; "
+            f"t<sub>{index}</sub>) = {_num(u)}<br>"
+            f"1D: (1&minus;u)&middot;{_num(p0, 2)} + u&middot;{_num(p1, 2)} = {_num(value)}<br>"
+            f"2D: (1&minus;u)&middot;({_num(q0[0], 2)}, {_num(q0[1], 2)}) + "
+            f"u&middot;({_num(q1[0], 2)}, {_num(q1[1], 2)}) = "
+            f"({_num(point[0])}, {_num(point[1])})</div>"
+        )
+
+
+def linear_explorer(
+    times: ArrayLike = (0.0, 1.0, 2.5, 3.0, 4.0),
+    values: ArrayLike = (0.5, 2.0, 1.0, 2.4, 1.6),
+    points: ArrayLike = ((0.0, 0.0), (2.0, 1.6), (3.6, 0.4), (3.2, 2.4), (5.0, 2.0)),
+    t: float = 1.6,
+) -> LinearExplorer:
+    """Linear interpolation in 1D and 2D with its local parameter u, at a time slider."""
+    return LinearExplorer(times, values, points, t)
+
+
+# =========================================================================================
+# 02: Hermite interpolation
+# =========================================================================================
+
+_TERM_LABELS = ("$P_0H_0$", "$hP_0'H_1$", "$hP_1'H_2$", "$P_1H_3$", "$P(u)$")
+
+
+class HermiteExplorer(_MouseDrag, _FigureExplorer):
+    """Cubic Hermite interpolation: keys and tangents by slider and by mouse.
+
+    Top left the curve with its keys (red) and tangent handles (green, at the ends of each
+    tangent line); drag either with the mouse. Right: the basis functions H0..H3 at the chosen
+    u and the weighted sum ``P(u) = P0 H0 + h P0' H1 + h P1' H2 + P1 H3`` as a waterfall of
+    bars (h = segment length, P' = dP/dt: the slide's P'(u) is h P'). Below: velocity
+    (continuous at the keys: C1) and acceleration (jumps: not C2). The matrix form
+    ``[u^3, u^2, u, 1] @ M @ G`` is shown as numbers next to the controls.
+    """
+
+    figsize = (8.4, 5.6)
+
+    def __init__(self, times, values, tangents, segment: int = 1, u: float = 0.4,
+                 tangent_scale: float = 1.0):
+        super().__init__()
+        curve = curves.Hermite(times, values, tangents)
+        _one_dimensional("values", curve)
+        self.times = np.array(curve.times)
+        self.values = np.array(curve.values)
+        self.tangents = np.array(curve.tangents)
+        n = self.times.size
+        if not 0 <= int(segment) <= n - 2:
+            raise ValueError(f"segment must be in 0..{n - 2}; got segment = {segment!r}")
+        self.segment = int(segment)
+        self.u = float(check_parameter("u", u))
+        self.scale = float(tangent_scale)
+        self.key = 0
+        self.reach = 0.3 * float(np.min(np.diff(self.times)))  # handle offset in time
+        self.curve = curves.Hermite(self.times, self.values, self.scale * self.tangents)
+        self.matrix = widgets.HTML(layout=widgets.Layout(margin="0 0 0 12px"))
+        with plot.lesson_style():
+            moving = self._build()
+        rows = self._build_controls()
+        self._connect_mouse()
+        self._finish(moving, rows)
+
+    # -- building ---------------------------------------------------------------------------
+    def _build(self) -> list:
+        fig = self.figure
+        grid = fig.add_gridspec(3, 2, width_ratios=[1.55, 1.0], height_ratios=[2.0, 0.9, 0.9],
+                                hspace=0.5, wspace=0.28, left=0.07, right=0.98, top=0.94,
+                                bottom=0.08)
+        ax = plot.style_axes(fig.add_subplot(grid[0, 0]),
+                             "Hermite curve (drag keys and tangent handles)", None, "P(t)")
+        vel = plot.style_axes(fig.add_subplot(grid[1, 0], sharex=ax), None, None, "velocity")
+        acc = plot.style_axes(fig.add_subplot(grid[2, 0], sharex=ax), None, "time t",
+                              "acceleration")
+        basis_ax = plot.style_axes(fig.add_subplot(grid[0, 1]), "basis $H_i(u)$", "u", None)
+        bars = plot.style_axes(fig.add_subplot(grid[1:, 1]), "weighted sum at u", None, None)
+        vel.tick_params(labelbottom=False)
+        a = self.artists
+        a["span"] = plot.axes_span(ax)
+        a["curve"] = ax.plot([], [], color=COLORS["curve"], zorder=3)[0]
+        a["segment"] = ax.plot([], [], color=COLORS["segment"], linewidth=3.5, alpha=0.6,
+                               zorder=2.5)[0]
+        a["tangent_lines"] = ax.plot([], [], color=COLORS["tangent"], linewidth=1.2,
+                                     zorder=4)[0]
+        a["handles"] = ax.plot([], [], "s", color=COLORS["handle"], markersize=6, zorder=5)[0]
+        a["keys"] = ax.plot([], [], "o", color=COLORS["key"], markersize=7, zorder=6)[0]
+        a["selected"] = ax.plot([], [], "o", markerfacecolor="none", markeredgecolor="black",
+                                markersize=12, zorder=6)[0]
+        a["point"] = ax.plot([], [], "o", color=COLORS["segment"], markersize=7, zorder=7)[0]
+        a["label"] = ax.text(0.01, 0.97, "", transform=ax.transAxes, va="top", fontsize=7.5,
+                             bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"})
+        self.vel = plot.DerivativeAxes(vel, key_times=self.times)
+        self.acc = plot.DerivativeAxes(acc, colors=(COLORS["acceleration"],),
+                                       key_times=self.times)
+        # the basis functions do not move; the cursor and the four dots do
+        u = np.linspace(0.0, 1.0, 201)
+        basis = curves.hermite_basis(u)
+        for k in range(4):
+            basis_ax.plot(u, basis[:, k], color=BASIS_COLORS[k], label=f"$H_{k}$")
+        basis_ax.legend(loc="center right", ncols=1, handlelength=1.2)
+        basis_ax.set_xlim(-0.03, 1.03)
+        basis_ax.set_ylim(-0.25, 1.1)
+        a["u_cursor"] = basis_ax.axvline(self.u, color=COLORS["cursor"], linewidth=1)
+        a["basis_dots"] = basis_ax.scatter(np.zeros(4), np.zeros(4), c=BASIS_COLORS, s=28,
+                                           zorder=5)
+        colors = [*BASIS_COLORS, "#333333"]
+        a["bars"] = bars.bar(np.arange(5), np.zeros(5), color=colors, width=0.7)
+        a["bar_text"] = [bars.text(k, 0.0, "", ha="center", va="bottom", fontsize=7)
+                         for k in range(5)]
+        bars.set_xticks(np.arange(5), _TERM_LABELS, fontsize=7.5)
+        bars.axhline(0.0, color="#444444", linewidth=0.6)
+        bars.set_xlim(-0.6, 4.6)
+        self.axes = {"curve": ax, "velocity": vel, "acceleration": acc, "basis": basis_ax,
+                     "bars": bars}
+        return [a["span"], a["curve"], a["segment"], a["tangent_lines"], a["handles"],
+                a["keys"], a["selected"], a["point"], a["label"], *self.vel.artists,
+                *self.acc.artists, a["u_cursor"], a["basis_dots"], *a["bars"], *a["bar_text"]]
+
+    def _build_controls(self) -> list:
+        n = self.times.size
+        low, high, step = _span_range(self.values, self.values.min(), self.values.max())
+        steep = float(np.max(np.abs(np.diff(self.values) / np.diff(self.times))))
+        limit = float(np.ceil(3.0 * max(1.0, steep, np.abs(self.tangents).max())))
+        key = _dropdown("key", [(f"key {i}", i) for i in range(n)], self.key)
+        value = _float_slider("value P", self.values[self.key], low, high, step)
+        tangent = _float_slider("tangent P'", self.tangents[self.key], -limit, limit, 0.01)
+        scale = _float_slider("tangent scale", self.scale, 0.0, 3.0, 0.05)
+        segment = _int_slider("segment i", self.segment, 0, n - 2)
+        u = _float_slider("u", self.u, 0.0, 1.0, 0.01)
+        self._control("key", key, self._on_key)
+        self._control("value", value, self._on_value)
+        self._control("tangent", tangent, self._on_tangent)
+        self._control("scale", scale, self._on_scale)
+        self._control("segment", segment, self._on_segment)
+        self._control("u", u, self._on_u)
+        left = widgets.VBox([key, value, tangent, scale])
+        right = widgets.VBox([segment, u])
+        return [widgets.HBox([left, right, self.matrix])]
+
+    # -- state changes ----------------------------------------------------------------------
+    def _apply(self, times=None, values=None, tangents=None, scale=None) -> None:
+        """Build the new curve first (the core validates), then keep the new state."""
+        times = self.times if times is None else times
+        values = self.values if values is None else values
+        tangents = self.tangents if tangents is None else tangents
+        scale = self.scale if scale is None else scale
+        curve = curves.Hermite(times, values, scale * tangents)
+        self.times, self.values, self.tangents, self.scale = times, values, tangents, scale
+        self.curve = curve
+        self._good_state()
+        self.update()
+
+    def _show_key(self) -> None:
+        self._show_on("key", self.key)
+        self._show_on("value", float(self.values[self.key]))
+        self._show_on("tangent", float(self.tangents[self.key]))
+
+    @guarded
+    def _on_key(self, change) -> None:
+        if self._quiet:
+            return
+        self.key = int(change["new"])
+        self._show_key()
+        self.update()
+
+    @guarded
+    def _on_value(self, change) -> None:
+        if self._quiet:
+            return
+        values = self.values.copy()
+        values[self.key] = float(change["new"])
+        self._apply(values=values)
+
+    @guarded
+    def _on_tangent(self, change) -> None:
+        if self._quiet:
+            return
+        tangents = self.tangents.copy()
+        tangents[self.key] = float(change["new"])
+        self._apply(tangents=tangents)
+
+    @guarded
+    def _on_scale(self, change) -> None:
+        if self._quiet:
+            return
+        self._apply(scale=float(change["new"]))
+
+    @guarded
+    def _on_segment(self, change) -> None:
+        if self._quiet:
+            return
+        self.segment = int(change["new"])
+        self.update()
+
+    @guarded
+    def _on_u(self, change) -> None:
+        if self._quiet:
+            return
+        self.u = float(change["new"])
+        self.update()
+
+    # -- mouse ------------------------------------------------------------------------------
+    def handle_points(self) -> np.ndarray:
+        """Tangent handles: key ± reach * (1, P'), right ones first, shape (2n, 2)."""
+        slopes = self.curve.tangents
+        right = np.column_stack([self.times + self.reach, self.values + self.reach * slopes])
+        left = np.column_stack([self.times - self.reach, self.values - self.reach * slopes])
+        return np.vstack([right, left])
+
+    def _handles(self) -> list:
+        ax = self.axes["curve"]
+        keys = np.column_stack([self.times, self.values])
+        return [("key", ax, keys), ("tangent", ax, self.handle_points())]
+
+    def _picked(self, kind: str, index: int) -> None:
+        self.key = index % self.times.size
+        self._show_key()
+
+    def _dragged(self, kind: str, index: int, x: float, y: float) -> None:
+        i = index % self.times.size
+        if kind == "key":
+            times, values = self.times.copy(), self.values.copy()
+            times[i], values[i] = x, y
+            self._apply(times=times, values=values)
+        else:
+            ax = self.axes["curve"]
+            dx_pixels = abs(ax.transData.transform((x, y))[0]
+                            - ax.transData.transform((self.times[i], self.values[i]))[0])
+            if dx_pixels < 3.0:
+                return  # too close to the key to give a slope
+            if self.scale == 0.0:
+                raise ValueError("tangent scale is 0, so a dragged handle cannot set a tangent;"
+                                 " raise the tangent-scale slider first")
+            tangents = self.tangents.copy()
+            tangents[i] = (y - self.values[i]) / (x - self.times[i]) / self.scale
+            self._apply(tangents=tangents)
+        self._show_key()
+
+    # -- drawing ----------------------------------------------------------------------------
+    def segment_geometry(self) -> np.ndarray:
+        """``[P_i, h P'_i, h P'_{i+1}, P_{i+1}]`` of the chosen segment (the order of H0..H3)."""
+        i, curve = self.segment, self.curve
+        h = curve.times[i + 1] - curve.times[i]
+        return np.array([curve.values[i], h * curve.tangents[i], h * curve.tangents[i + 1],
+                         curve.values[i + 1]])
+
+    def update(self, full: bool = False) -> None:
+        """Redraw curve, handles, derivatives, basis dots, bars and the matrix form."""
+        curve, times, a = self.curve, self.times, self.artists
+        i, u = self.segment, self.u
+        t = times[i] + u * (times[i + 1] - times[i])
+        grid = np.linspace(times[0], times[-1], SAMPLES)
+        a["curve"].set_data(grid, curve(grid))
+        piece = np.linspace(times[i], times[i + 1], 80)
+        a["segment"].set_data(piece, curve(piece))
+        plot.set_span(a["span"], times[i], times[i + 1])
+        a["keys"].set_data(times, self.values)
+        a["selected"].set_data([times[self.key]], [self.values[self.key]])
+        handles = self.handle_points()
+        n = times.size
+        lines = np.full((3 * n, 2), np.nan)  # left handle -> right handle, NaN between keys
+        lines[0::3], lines[1::3] = handles[n:], handles[:n]
+        a["tangent_lines"].set_data(lines[:, 0], lines[:, 1])
+        a["handles"].set_data(handles[:, 0], handles[:, 1])
+        value = float(curve(t))
+        a["point"].set_data([t], [value])
+        a["label"].set_text(f"segment {i}: t = {t:.2f} in [{times[i]:.2f}, {times[i + 1]:.2f}]"
+                            f", u = {u:.2f}, P = {value:.3f}")
+        samples = plot.PiecewiseSamples(times, SAMPLES)
+        gapped_t = samples.gapped_times
+        self.vel.set_data(gapped_t, samples.gapped(curve.derivative(samples.times, 1)))
+        self.acc.set_data(gapped_t, samples.gapped(curve.derivative(samples.times, 2)))
+        for panel in (self.vel, self.acc):
+            panel.keys.set_times(times)
+            panel.set_cursor(t)
+        basis = curves.hermite_basis(u)
+        a["u_cursor"].set_xdata([u, u])
+        a["basis_dots"].set_offsets(np.column_stack([np.full(4, u), basis]))
+        terms = basis * self.segment_geometry()
+        self._set_bars(terms, value)
+        self.matrix.value = self._matrix_html(u, value)
+        ax = self.axes["curve"]
+        changed = plot.fit_limits(ax, x=np.concatenate([grid, handles[:, 0]]),
+                                  y=np.concatenate([a["curve"].get_ydata(), handles[:, 1]]))
+        changed |= self.vel.fit() | self.acc.fit()
+        changed |= plot.fit_limits(self.axes["bars"], y=np.append(np.cumsum(terms), [0.0, value]))
+        self._draw(full or changed)
+
+    def _set_bars(self, terms: np.ndarray, value: float) -> None:
+        bottoms = np.concatenate([[0.0], np.cumsum(terms)[:-1], [0.0]])
+        heights = np.append(terms, value)
+        for bar, text, bottom, height in zip(self.artists["bars"], self.artists["bar_text"],
+                                             bottoms, heights, strict=True):
+            bar.set_y(bottom)
+            bar.set_height(height)
+            text.set_position((bar.get_x() + bar.get_width() / 2, max(bottom, bottom + height)))
+            text.set_text(_num(height, 2))
+
+    def _matrix_html(self, u: float, value: float) -> str:
+        """``[u^3, u^2, u, 1] @ M @ [P0, P0', P1, P1']`` with numbers (M from the core)."""
+        matrix = curves.hermite_matrix()
+        p0, d0, d1, p1 = self.segment_geometry()
+        row = np.array([u**3, u**2, u, 1.0])
+        column = np.array([p0, d0, p1, d1])
+        product = float(row @ matrix @ column)
+        cell = "style='padding:1px 5px;text-align:right'"
+
+        def table(rows):
+            body = "".join(
+                "<tr>" + "".join(f"<td {cell}>{entry}</td>" for entry in r) + "</tr>" for r in rows
+            )
+            return ("<table style='display:inline-table;border-left:1px solid #444;"
+                    f"border-right:1px solid #444;margin:0 3px'>{body}</table>")
+
+        names = ["P<sub>0</sub>", "hP'<sub>0</sub>", "P<sub>1</sub>", "hP'<sub>1</sub>"]
+        left = table([[_num(x) for x in row]])
+        middle = table([[f"{int(x):d}" for x in r] for r in matrix])
+        right = table([[f"{name} = {_num(x)}"] for name, x in zip(names, column, strict=True)])
+        return (
+            "<div style='font-family:monospace;font-size:11px'>"
+            "<b>matrix form</b> [u<sup>3</sup> u<sup>2</sup> u 1] &middot; M &middot; G<br>"
+            f"<div style='display:flex;align-items:center'>{left}{middle}{right}</div>"
+            f"= {_num(product)} &nbsp; (curve: P(t) = {_num(value)})<br>"
+            "<span style='color:#666'>h = t<sub>i+1</sub> &minus; t<sub>i</sub>; "
+            "hP' is the u-derivative</span></div>"
+        )
+
+
+def hermite_explorer(
+    times: ArrayLike = (0.0, 1.0, 2.5, 3.5),
+    values: ArrayLike = (0.0, 1.6, 0.6, 1.4),
+    tangents: ArrayLike = (1.5, 0.0, -0.5, 1.0),
+    segment: int = 1,
+    u: float = 0.4,
+    tangent_scale: float = 1.0,
+) -> HermiteExplorer:
+    """Hermite interpolation: drag keys and tangents, see the basis and the matrix form."""
+    return HermiteExplorer(times, values, tangents, segment, u, tangent_scale)
+
+
+# =========================================================================================
+# 03: Catmull-Rom and Kochanek-Bartels
+# =========================================================================================
+
+
+class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
+    """Catmull-Rom tangents by finite differences, uniform or not, and Kochanek-Bartels.
+
+    Arrows: the outgoing tangent after each key and the incoming one before it (equal, so one
+    straight line, unless continuity != 0); dashed: the chord ``P_{i-1} P_{i+1}`` whose slope
+    the Catmull-Rom tangent copies. A slider (or the mouse) moves one key's time; sliders set
+    tension, continuity and bias for all keys. Below: velocity (continuous: C1) and
+    acceleration (jumps at the keys: not C2).
+    """
+
+    figsize = (8.0, 5.4)
+
+    def __init__(self, times, values, key: int = 2):
+        super().__init__()
+        curve = curves.CatmullRom(times, values)
+        _one_dimensional("values", curve)
+        self.times = np.array(curve.times)
+        self.values = np.array(curve.values)
+        n = self.times.size
+        if n < 3:
+            raise ValueError(f"times needs at least 3 keys for this explorer; got {n}")
+        if not 1 <= int(key) <= n - 2:
+            raise ValueError(f"key must be an inner key in 1..{n - 2}; got key = {key!r}")
+        self.key = int(key)
+        self.uniform_times = np.linspace(self.times[0], self.times[-1], n)
+        self.tension = self.continuity = self.bias = 0.0
+        self.reach = 0.35 * float(np.min(np.diff(self.times)))
+        self.curve = curve
+        with plot.lesson_style():
+            moving = self._build()
+        rows = self._build_controls()
+        self._connect_mouse()
+        self._finish(moving, rows)
+
+    def _build(self) -> list:
+        fig = self.figure
+        grid = fig.add_gridspec(3, 1, height_ratios=[2.0, 0.9, 0.9], hspace=0.35, left=0.08,
+                                right=0.98, top=0.94, bottom=0.08)
+        ax = plot.style_axes(fig.add_subplot(grid[0]),
+                             "Catmull-Rom / Kochanek-Bartels (drag the keys)", None, "P(t)")
+        vel = plot.style_axes(fig.add_subplot(grid[1], sharex=ax), None, None, "velocity")
+        acc = plot.style_axes(fig.add_subplot(grid[2], sharex=ax), None, "time t",
+                              "acceleration")
+        vel.tick_params(labelbottom=False)
+        ax.tick_params(labelbottom=False)
+        a = self.artists
+        n = self.times.size
+        a["uniform"] = ax.plot([], [], color=COLORS["reference"], linestyle=":", linewidth=1.4,
+                               label="Catmull-Rom, uniform times")[0]
+        a["reference"] = ax.plot([], [], color=COLORS["reference"], linestyle="--",
+                                 linewidth=1.2, label="Catmull-Rom (t = c = b = 0)")[0]
+        a["chords"] = ax.plot([], [], color=COLORS["tangent"], linestyle="--", linewidth=0.7,
+                              alpha=0.7, label="chord $P_{i-1}P_{i+1}$")[0]
+        a["curve"] = ax.plot([], [], color=COLORS["curve"], zorder=3, label="curve")[0]
+        quiver = {"angles": "xy", "scale_units": "xy", "scale": 1.0, "width": 0.004,
+                  "headwidth": 4.0, "headlength": 5.0, "zorder": 4}
+        zeros = np.zeros(n - 1)
+        a["outgoing"] = ax.quiver(zeros, zeros, zeros, zeros, color=COLORS["tangent"], **quiver)
+        a["incoming"] = ax.quiver(zeros, zeros, zeros, zeros, color="#66bb6a", **quiver)
+        a["keys"] = ax.plot([], [], "o", color=COLORS["key"], markersize=7, zorder=6)[0]
+        a["selected"] = ax.plot([], [], "o", markerfacecolor="none", markeredgecolor="black",
+                                markersize=12, zorder=6)[0]
+        a["label"] = ax.text(0.01, 0.97, "", transform=ax.transAxes, va="top", fontsize=7.5,
+                             bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"})
+        ax.legend(loc="lower right", ncols=2, fontsize=6.5)
+        self.vel = plot.DerivativeAxes(vel, key_times=self.times)
+        self.acc = plot.DerivativeAxes(acc, colors=(COLORS["acceleration"],),
+                                       key_times=self.times)
+        for panel in (self.vel, self.acc):
+            panel.cursor.set_visible(False)
+        self.axes = {"curve": ax, "velocity": vel, "acceleration": acc}
+        return [a["uniform"], a["reference"], a["chords"], a["curve"], a["outgoing"],
+                a["incoming"], a["keys"], a["selected"], a["label"], *self.vel.artists,
+                *self.acc.artists]
+
+    def _build_controls(self) -> list:
+        n = self.times.size
+        t0, t1 = float(self.times[0]), float(self.times[-1])
+        key = _dropdown("key", [(f"key {i}", i) for i in range(1, n - 1)], self.key)
+        time = _float_slider("its time", self.times[self.key], t0, t1, 0.01)
+        uniform = widgets.Button(description="uniform times", layout=widgets.Layout(width="130px"))
+        uniform.on_click(self._on_uniform)
+        self.controls["uniform"] = uniform
+        tension = _float_slider("tension", 0.0, -1.0, 1.0, 0.05)
+        continuity = _float_slider("continuity", 0.0, -1.0, 1.0, 0.05)
+        bias = _float_slider("bias", 0.0, -1.0, 1.0, 0.05)
+        self._control("key", key, self._on_key)
+        self._control("time", time, self._on_time)
+        for name, slider in (("tension", tension), ("continuity", continuity), ("bias", bias)):
+            self._control(name, slider, self._on_tcb)
+        return [widgets.HBox([widgets.VBox([widgets.HBox([key, uniform]), time]),
+                              widgets.VBox([tension, continuity, bias])])]
+
+    # -- state ------------------------------------------------------------------------------
+    def _apply(self, times=None, values=None) -> None:
+        times = self.times if times is None else times
+        values = self.values if values is None else values
+        curve = curves.KochanekBartels(times, values, self.tension, self.continuity, self.bias)
+        self.times, self.values, self.curve = times, values, curve
+        self._good_state()
+        self.update()
+
+    @guarded
+    def _on_key(self, change) -> None:
+        if self._quiet:
+            return
+        self.key = int(change["new"])
+        self._show_on("time", float(self.times[self.key]))
+        self.update()
+
+    @guarded
+    def _on_time(self, change) -> None:
+        if self._quiet:
+            return
+        times = self.times.copy()
+        times[self.key] = float(change["new"])
+        self._apply(times=times)
+
+    @guarded
+    def _on_uniform(self, button) -> None:
+        self._apply(times=self.uniform_times.copy())
+        self._show_on("time", float(self.times[self.key]))
+
+    @guarded
+    def _on_tcb(self, change) -> None:
+        if self._quiet:
+            return
+        tension, continuity, bias = (float(self.controls[name].value)
+                                     for name in ("tension", "continuity", "bias"))
+        curve = curves.KochanekBartels(self.times, self.values, tension, continuity, bias)
+        self.tension, self.continuity, self.bias, self.curve = tension, continuity, bias, curve
+        self._good_state()
+        self.update()
+
+    # -- mouse ------------------------------------------------------------------------------
+    def _handles(self) -> list:
+        return [("key", self.axes["curve"], np.column_stack([self.times, self.values]))]
+
+    def _picked(self, kind: str, index: int) -> None:
+        if 1 <= index <= self.times.size - 2:
+            self.key = index
+            self._show_on("key", index)
+            self._show_on("time", float(self.times[index]))
+
+    def _dragged(self, kind: str, index: int, x: float, y: float) -> None:
+        times, values = self.times.copy(), self.values.copy()
+        times[index], values[index] = x, y
+        self._apply(times=times, values=values)
+        if index == self.key:
+            self._show_on("time", float(self.times[index]))
+
+    # -- drawing ----------------------------------------------------------------------------
+    def update(self, full: bool = False) -> None:
+        """Redraw the curve, its tangent arrows and chords, references and derivatives."""
+        curve, times, values, a = self.curve, self.times, self.values, self.artists
+        grid = np.linspace(times[0], times[-1], SAMPLES)
+        a["curve"].set_data(grid, curve(grid))
+        classic = self.tension == self.continuity == self.bias == 0.0
+        a["reference"].set_visible(not classic)
+        if not classic:
+            a["reference"].set_data(grid, curves.CatmullRom(times, values)(grid))
+        uniform = bool(np.allclose(times, self.uniform_times))
+        a["uniform"].set_visible(not uniform)
+        if not uniform:
+            a["uniform"].set_data(grid, curves.CatmullRom(self.uniform_times, values)(grid))
+        chords = np.full((3 * (times.size - 2), 2), np.nan)
+        chords[0::3] = np.column_stack([times[:-2], values[:-2]])
+        chords[1::3] = np.column_stack([times[2:], values[2:]])
+        a["chords"].set_data(chords[:, 0], chords[:, 1])
+        r = self.reach
+        outgoing, incoming = curve.outgoing_tangents, curve.incoming_tangents
+        a["outgoing"].set_offsets(np.column_stack([times[:-1], values[:-1]]))
+        a["outgoing"].set_UVC(np.full(times.size - 1, r), r * outgoing[:-1])
+        a["incoming"].set_offsets(np.column_stack([times[1:] - r, values[1:] - r * incoming[1:]]))
+        a["incoming"].set_UVC(np.full(times.size - 1, r), r * incoming[1:])
+        a["keys"].set_data(times, values)
+        a["selected"].set_data([times[self.key]], [values[self.key]])
+        k = self.key
+        a["label"].set_text(
+            f"key {k}: t = {times[k]:.2f}, P' = ({values[k + 1]:.2f} - {values[k - 1]:.2f})"
+            f" / ({times[k + 1]:.2f} - {times[k - 1]:.2f}) = "
+            f"{float(curves.catmull_rom_tangents(times, values)[k]):.3f}"
+            + ("" if classic else f";  KB out = {float(outgoing[k]):.3f}, "
+               f"in = {float(incoming[k]):.3f}")
+        )
+        samples = plot.PiecewiseSamples(times, SAMPLES)
+        self.vel.set_data(samples.gapped_times, samples.gapped(curve.derivative(samples.times)))
+        self.acc.set_data(samples.gapped_times,
+                          samples.gapped(curve.derivative(samples.times, 2)))
+        self.vel.keys.set_times(times)
+        self.acc.keys.set_times(times)
+        ax = self.axes["curve"]
+        ends = np.concatenate([times[:-1] + r, times[1:] - r])
+        tips = np.concatenate([values[:-1] + r * outgoing[:-1], values[1:] - r * incoming[1:]])
+        changed = plot.fit_limits(ax, x=np.concatenate([grid, ends]),
+                                  y=np.concatenate([a["curve"].get_ydata(), tips]))
+        changed |= self.vel.fit() | self.acc.fit()
+        self._draw(full or changed)
+
+
+def catmull_rom_explorer(
+    times: ArrayLike = (0.0, 1.0, 2.0, 3.0, 4.0, 5.0),
+    values: ArrayLike = (0.0, 1.8, 0.9, 2.6, 0.6, 1.4),
+    key: int = 2,
+) -> CatmullRomExplorer:
+    """Catmull-Rom with finite-difference tangents; move a key's time; Kochanek-Bartels."""
+    return CatmullRomExplorer(times, values, key)
+
+
+# =========================================================================================
+# 04: global methods
+# =========================================================================================
+
+
+def runge_function(x: ArrayLike) -> np.ndarray:
+    """Runge's example ``f(x) = 1 / (1 + 25 x^2)`` (the function the keys are taken from)."""
+    x = np.asarray(x, dtype=float)
+    return 1.0 / (1.0 + 25.0 * x * x)
+
+
+class PolynomialExplorer(_FigureExplorer):
+    """The interpolating polynomial through more and more keys of Runge's function.
+
+    With equally spaced keys the polynomial swings ever wider near the ends (Runge's
+    phenomenon); Catmull-Rom through the same keys (dashed) stays tame, because it is local.
+    Chebyshev spacing (keys crowded towards the ends) tames the polynomial as well. Below: the
+    velocity of both.
+    """
+
+    figsize = (7.6, 5.0)
+
+    def __init__(self, count: int = 7, max_count: int = 15, spacing: str = "equal",
+                 interval: tuple[float, float] = (-1.0, 1.0)):
+        super().__init__()
+        check_choice("spacing", spacing, ("equal", "chebyshev"))
+        if not 2 <= int(count) <= int(max_count):
+            raise ValueError(f"count must be in 2..max_count = {max_count}; got {count!r}")
+        low, high = (float(v) for v in interval)
+        if not low < high:
+            raise ValueError(f"interval must be (low, high) with low < high; got {interval!r}")
+        self.interval = (low, high)
+        self.count, self.spacing = int(count), spacing
+        self.grid = np.linspace(low, high, SAMPLES)
+        self._set_keys()
+        with plot.lesson_style():
+            moving = self._build()
+        count_slider = _int_slider("number of keys", self.count, 2, max_count)
+        spacing_buttons = widgets.ToggleButtons(
+            options=[("equally spaced", "equal"), ("Chebyshev", "chebyshev")], value=spacing,
+            style={"button_width": "110px"})
+        self._control("count", count_slider, self._on_change)
+        self._control("spacing", spacing_buttons, self._on_change)
+        self._finish(moving, [widgets.HBox([count_slider, spacing_buttons])])
+
+    def key_times(self, count: int | None = None, spacing: str | None = None) -> np.ndarray:
+        """Equally spaced keys, or Chebyshev points ``(a+b)/2 - (b-a)/2 cos((2k+1)pi/(2n))``."""
+        count = self.count if count is None else count
+        spacing = self.spacing if spacing is None else spacing
+        low, high = self.interval
+        if spacing == "equal":
+            return np.linspace(low, high, count)
+        k = np.arange(count)
+        return 0.5 * (low + high) - 0.5 * (high - low) * np.cos((2 * k + 1) * np.pi / (2 * count))
+
+    def _set_keys(self) -> None:
+        self.times = self.key_times()
+        self.values = runge_function(self.times)
+        self.polynomial = curves.Polynomial(self.times, self.values)
+        self.catmull_rom = curves.CatmullRom(self.times, self.values)
+
+    def _build(self) -> list:
+        fig = self.figure
+        grid = fig.add_gridspec(2, 1, height_ratios=[2.0, 1.0], hspace=0.3, left=0.09,
+                                right=0.98, top=0.94, bottom=0.1)
+        ax = plot.style_axes(fig.add_subplot(grid[0]), "Polynomial interpolation (Runge)", None,
+                             "P(x)")
+        vel = plot.style_axes(fig.add_subplot(grid[1], sharex=ax), None, "x (time)", "velocity")
+        ax.tick_params(labelbottom=False)
+        ax.plot(self.grid, runge_function(self.grid), color="black", linewidth=2.4, alpha=0.25,
+                label="$f(x) = 1/(1+25x^2)$")
+        a = self.artists
+        a["catmull_rom"] = ax.plot([], [], color=COLORS["tangent"], linestyle="--",
+                                   linewidth=1.2, label="Catmull-Rom (local)")[0]
+        a["curve"] = ax.plot([], [], color=COLORS["curve"], label="polynomial (global)")[0]
+        a["keys"] = ax.plot([], [], "o", color=COLORS["key"], markersize=5, zorder=6)[0]
+        a["label"] = ax.text(0.5, 0.97, "", transform=ax.transAxes, va="top", ha="center",
+                             fontsize=8,
+                             bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"})
+        ax.legend(loc="lower center", ncols=3)
+        ax.set_xlim(*plot.padded_limits(*self.interval, 0.03))
+        ax.set_ylim(-0.6, 1.6)
+        self.vel = plot.DerivativeAxes(vel, colors=(COLORS["curve"], COLORS["tangent"]),
+                                       labels=("polynomial", "Catmull-Rom"),
+                                       linestyles=("-", "--"), key_times=self.times)
+        self.vel.cursor.set_visible(False)
+        self.axes = {"curve": ax, "velocity": vel}
+        return [a["catmull_rom"], a["curve"], a["keys"], a["label"], *self.vel.artists]
+
+    @guarded
+    def _on_change(self, change) -> None:
+        if self._quiet:
+            return
+        self.count = int(self.controls["count"].value)
+        self.spacing = str(self.controls["spacing"].value)
+        self._set_keys()
+        self.update()
+
+    def update(self, full: bool = False) -> None:
+        """Redraw the polynomial, Catmull-Rom, keys, the largest error and the velocities."""
+        a, x = self.artists, self.grid
+        poly = self.polynomial(x)
+        a["curve"].set_data(x, poly)
+        a["catmull_rom"].set_data(x, self.catmull_rom(x))
+        a["keys"].set_data(self.times, self.values)
+        error = float(np.max(np.abs(poly - runge_function(x))))
+        a["label"].set_text(f"{self.count} keys, degree {self.count - 1}: "
+                            f"max |P(x) - f(x)| = {error:.3f}")
+        samples = plot.PiecewiseSamples(self.times, SAMPLES)
+        velocity = np.column_stack([self.polynomial.derivative(samples.times),
+                                    self.catmull_rom.derivative(samples.times)])
+        self.vel.set_data(samples.gapped_times, samples.gapped(velocity))
+        self.vel.keys.set_times(self.times)
+        changed = plot.fit_limits(self.axes["curve"], y=np.append(poly, [-0.2, 1.1]),
+                                  shrink=0.3)
+        changed |= self.vel.fit()
+        self._draw(full or changed)
+
+
+def polynomial_explorer(count: int = 7, max_count: int = 15,
+                        spacing: str = "equal") -> PolynomialExplorer:
+    """Polynomial interpolation of Runge's function with a slider for the number of keys."""
+    return PolynomialExplorer(count, max_count, spacing)
+
+
+class BezierExplorer(_MouseDrag, _FigureExplorer):
+    """A Bezier curve with de Casteljau's construction drawn level by level at a u slider.
+
+    Level 0 is the control polygon (drag its points with the mouse); level r joins the points
+    ``(1 - u) P^(r-1)_i + u P^(r-1)_(i+1)``; the last level is the curve point. The last
+    segment is tangent to the curve there. Right: the Bernstein weights ``B_{i,n}(u)`` of the
+    control points, and the velocity ``dP/du`` (smooth: one polynomial, no keys inside).
+    """
+
+    figsize = (8.2, 5.0)
+
+    def __init__(self, points: ArrayLike, u: float = 0.4):
+        super().__init__()
+        self.points = _planar("points", points).copy()
+        self.curve = curves.Bezier(self.points)
+        self.u = float(check_parameter("u", u))
+        self.grid = np.linspace(0.0, 1.0, SAMPLES)
+        with plot.lesson_style():
+            moving = self._build()
+        slider = _float_slider("u", self.u, 0.0, 1.0, 0.01)
+        self._control("u", slider, self._on_u)
+        self._connect_mouse()
+        self._finish(moving, [slider])
+
+    def _build(self) -> list:
+        fig = self.figure
+        degree = self.curve.degree
+        grid = fig.add_gridspec(2, 2, width_ratios=[1.5, 1.0], hspace=0.4, wspace=0.22,
+                                left=0.06, right=0.98, top=0.93, bottom=0.1)
+        ax = plot.style_axes(fig.add_subplot(grid[:, 0]),
+                             f"Bezier curve of degree {degree} (drag the control points)",
+                             "x", "y")
+        basis = plot.style_axes(fig.add_subplot(grid[0, 1]), "Bernstein weights $B_{i,n}(u)$",
+                                None, None)
+        vel = plot.style_axes(fig.add_subplot(grid[1, 1], sharex=basis), None, "u",
+                              "velocity dP/du")
+        a = self.artists
+        a["curve"] = ax.plot([], [], color=COLORS["curve"], linewidth=2.0, zorder=3)[0]
+        a["levels"] = []
+        for k in range(degree):
+            color = LEVEL_COLORS[k % len(LEVEL_COLORS)]
+            style = {"markersize": 7 if k == 0 else 4.5, "linewidth": 1.3 if k == 0 else 1.0}
+            a["levels"].append(ax.plot([], [], "o-", color=color, zorder=4 + 0.1 * k,
+                                       label="control polygon" if k == 0 else f"level {k}",
+                                       **style)[0])
+        a["point"] = ax.plot([], [], "o", color=COLORS["key"], markersize=8, zorder=6,
+                             label="P(u)")[0]
+        a["label"] = ax.text(0.01, 0.99, "", transform=ax.transAxes, va="top", fontsize=7.5,
+                             bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"})
+        ax.legend(loc="lower right", fontsize=6.5)
+        ax.set_aspect("equal", adjustable="datalim")
+        self._fit_plane(ax)
+        for i in range(degree + 1):
+            basis.plot(self.grid, curves.bernstein(degree, i, self.grid), linewidth=1.2,
+                       color=plot.basis_color(i, degree + 1))
+        basis.set_xlim(-0.02, 1.02)
+        basis.set_ylim(-0.05, 1.08)
+        a["u_cursor"] = basis.axvline(self.u, color=COLORS["cursor"], linewidth=1)
+        colors = [plot.basis_color(i, degree + 1) for i in range(degree + 1)]
+        a["weights"] = basis.scatter(np.zeros(degree + 1), np.zeros(degree + 1), c=colors, s=22,
+                                     zorder=5)
+        self.vel = plot.DerivativeAxes(vel, colors=(COLORS["curve"], COLORS["acceleration"]),
+                                       labels=("dx/du", "dy/du"))
+        vel.legend(loc="upper right", ncols=2)
+        self.axes = {"curve": ax, "basis": basis, "velocity": vel}
+        return [a["curve"], *a["levels"], a["point"], a["label"], a["u_cursor"], a["weights"],
+                *self.vel.artists]
+
+    def _fit_plane(self, ax) -> bool:
+        xy = np.vstack([self.points, self.curve(self.grid)])
+        return plot.fit_limits(ax, x=xy[:, 0], y=xy[:, 1], margin=0.1)
+
+    @guarded
+    def _on_u(self, change) -> None:
+        if self._quiet:
+            return
+        self.u = float(change["new"])
+        self.update()
+
+    def _handles(self) -> list:
+        return [("point", self.axes["curve"], self.points)]
+
+    def _dragged(self, kind: str, index: int, x: float, y: float) -> None:
+        points = self.points.copy()
+        points[index] = (x, y)
+        self.curve = curves.Bezier(points)
+        self.points = points
+        self._good_state()
+        self.update()
+
+    def update(self, full: bool = False) -> None:
+        """Redraw the curve, every level of de Casteljau at u, the weights and the velocity."""
+        a, u, degree = self.artists, self.u, self.curve.degree
+        xy = self.curve(self.grid)
+        a["curve"].set_data(xy[:, 0], xy[:, 1])
+        levels = curves.de_casteljau(self.points, u)
+        for line, level in zip(a["levels"], levels[:-1], strict=False):
+            line.set_data(level[:, 0], level[:, 1])
+        point = levels[-1][0]
+        a["point"].set_data([point[0]], [point[1]])
+        a["label"].set_text(f"u = {u:.2f}: P(u) = ({point[0]:.3f}, {point[1]:.3f})\n"
+                            f"{degree} levels of linear interpolation")
+        a["u_cursor"].set_xdata([u, u])
+        weights = [float(curves.bernstein(degree, i, u)) for i in range(degree + 1)]
+        a["weights"].set_offsets(np.column_stack([np.full(degree + 1, u), weights]))
+        self.vel.set_data(self.grid, self.curve.derivative(self.grid))
+        self.vel.set_cursor(u)
+        changed = self._fit_plane(self.axes["curve"]) | self.vel.fit()
+        self._draw(full or changed)
+
+
+def bezier_explorer(
+    points: ArrayLike = ((0.0, 0.0), (0.8, 2.2), (2.8, 2.8), (4.0, 0.3), (5.4, 1.8)),
+    u: float = 0.4,
+) -> BezierExplorer:
+    """A Bezier curve with de Casteljau's construction at a u slider; drag the points."""
+    return BezierExplorer(points, u)
+
+
+class BSplineExplorer(_MouseDrag, _FigureExplorer):
+    """A B-spline curve with degree and knot controls, its basis functions and derivatives.
+
+    Default knots are clamped and uniform (the core's default); "move a knot" lets a slider move
+    the middle inner knot, even onto a neighbour (a double knot). The basis functions
+    ``N_{i,p}(u)`` and the knots are drawn on the parameter axis; below them velocity and
+    acceleration over u with the knots as dashed lines: at a simple knot a degree-p spline is
+    C^(p-1) (degree 1: velocity jumps; degree 2: acceleration jumps; degree 3: both
+    continuous), and each repetition of a knot takes one order of continuity away.
+    """
+
+    figsize = (8.4, 5.4)
+
+    def __init__(self, points: ArrayLike, degree: int = 3):
+        super().__init__()
+        self.points = _planar("points", points).copy()
+        self.degree = int(degree)
+        self.curve = curves.BSpline(self.points, self.degree)
+        self.mode = "uniform"
+        self.knot_value = float(self.curve.knots[self.moved_index()]) if self.has_inner() else 0.5
+        self.readout = widgets.HTML()
+        with plot.lesson_style():
+            moving = self._build()
+        rows = self._build_controls()
+        self._connect_mouse()
+        self._finish(moving, rows)
+
+    # -- knots ------------------------------------------------------------------------------
+    def has_inner(self, degree: int | None = None) -> bool:
+        """Whether the clamped knot vector has an inner knot (fewer points than degree + 2:
+        none, the curve is then a Bezier curve)."""
+        degree = self.degree if degree is None else degree
+        return self.points.shape[0] - degree - 1 > 0
+
+    def moved_index(self, degree: int | None = None) -> int:
+        """Index in the knot vector of the middle inner knot (the one the slider moves)."""
+        degree = self.degree if degree is None else degree
+        inner = self.points.shape[0] - degree - 1
+        return degree + 1 + (inner - 1) // 2
+
+    def knots_for(self, degree: int, mode: str, value: float) -> np.ndarray | None:
+        """The knot vector for the controls: None (the core's clamped uniform) or a copy of it
+        with the middle inner knot at ``value``."""
+        if mode == "uniform":
+            return None
+        if not self.has_inner(degree):
+            raise ValueError(
+                f"degree {degree} with {self.points.shape[0]} points leaves no inner knot to "
+                f"move (the curve is a Bezier curve); lower the degree"
+            )
+        knots = np.array(curves.BSpline(self.points, degree).knots)
+        knots[self.moved_index(degree)] = value
+        return knots
+
+    # -- building ---------------------------------------------------------------------------
+    def _build(self) -> list:
+        fig = self.figure
+        grid = fig.add_gridspec(3, 2, width_ratios=[1.3, 1.0], height_ratios=[1.3, 1.0, 1.0],
+                                hspace=0.45, wspace=0.22, left=0.06, right=0.98, top=0.94,
+                                bottom=0.08)
+        ax = plot.style_axes(fig.add_subplot(grid[:, 0]), "B-spline (drag the control points)",
+                             "x", "y")
+        basis = plot.style_axes(fig.add_subplot(grid[0, 1]), "basis $N_{i,p}(u)$ and knots",
+                                None, None)
+        vel = plot.style_axes(fig.add_subplot(grid[1, 1], sharex=basis), None, None,
+                              "velocity")
+        acc = plot.style_axes(fig.add_subplot(grid[2, 1], sharex=basis), None, "u",
+                              "acceleration")
+        basis.tick_params(labelbottom=False)
+        vel.tick_params(labelbottom=False)
+        a = self.artists
+        count = self.points.shape[0]
+        a["polygon"] = ax.plot([], [], "o-", color=COLORS["polygon"], linewidth=1.0,
+                               markersize=7, zorder=4, label="control points")[0]
+        a["curve"] = ax.plot([], [], color=COLORS["curve"], linewidth=2.0, zorder=3,
+                             label="curve")[0]
+        a["knot_points"] = ax.plot([], [], "D", color="black", markersize=4, zorder=5,
+                                   label="P(knot)")[0]
+        ax.legend(loc="lower right", fontsize=6.5)
+        ax.set_aspect("equal", adjustable="datalim")
+        a["basis"] = [basis.plot([], [], linewidth=1.2, color=plot.basis_color(i, count))[0]
+                      for i in range(count)]
+        a["knot_marks"] = basis.plot([], [], "^", color="black", markersize=5, zorder=5,
+                                     clip_on=False)[0]
+        a["moved_knot"] = basis.plot([], [], "^", color=COLORS["key"], markersize=8, zorder=6,
+                                     clip_on=False)[0]
+        a["knot_lines"] = plot.KeyLines(basis, [])
+        basis.set_ylim(-0.06, 1.08)
+        self.vel = plot.DerivativeAxes(vel, colors=(COLORS["curve"], COLORS["acceleration"]),
+                                       labels=("x", "y"))
+        self.acc = plot.DerivativeAxes(acc, colors=(COLORS["curve"], COLORS["acceleration"]),
+                                       labels=("x", "y"))
+        vel.legend(loc="upper right", ncols=2)
+        for panel in (self.vel, self.acc):
+            panel.cursor.set_visible(False)
+        self.axes = {"curve": ax, "basis": basis, "velocity": vel, "acceleration": acc}
+        return [a["polygon"], a["curve"], a["knot_points"], *a["basis"], a["knot_marks"],
+                a["moved_knot"], a["knot_lines"].collection, *self.vel.artists,
+                *self.acc.artists]
+
+    def _build_controls(self) -> list:
+        count = self.points.shape[0]
+        degree = _int_slider("degree p", self.degree, 1, min(5, count - 1))
+        mode = widgets.ToggleButtons(options=[("clamped uniform", "uniform"),
+                                              ("move a knot", "moved")], value=self.mode,
+                                     style={"button_width": "110px"})
+        knot = _float_slider("inner knot", self.knot_value, 0.0, 1.0, 0.01)
+        knot.disabled = True
+        self._control("degree", degree, self._on_change)
+        self._control("mode", mode, self._on_change)
+        self._control("knot", knot, self._on_change)
+        return [widgets.HBox([widgets.VBox([degree, mode, knot]), self.readout])]
+
+    # -- state ------------------------------------------------------------------------------
+    @guarded
+    def _on_change(self, change) -> None:
+        if self._quiet:
+            return
+        degree = int(self.controls["degree"].value)
+        mode = str(self.controls["mode"].value)
+        value = float(self.controls["knot"].value)
+        if degree != self.degree and self.has_inner(degree):
+            value = float(curves.BSpline(self.points, degree).knots[self.moved_index(degree)])
+        curve = curves.BSpline(self.points, degree, self.knots_for(degree, mode, value))
+        self.curve, self.degree, self.mode, self.knot_value = curve, degree, mode, value
+        self._show_on("knot", value)
+        self.controls["knot"].disabled = mode == "uniform"
+        self._good_state()
+        self.update()
+
+    def _handles(self) -> list:
+        return [("point", self.axes["curve"], self.points)]
+
+    def _dragged(self, kind: str, index: int, x: float, y: float) -> None:
+        points = self.points.copy()
+        points[index] = (x, y)
+        self.curve = curves.BSpline(points, self.degree, self.curve.knots)
+        self.points = points
+        self._good_state()
+        self.update()
+
+    # -- drawing ----------------------------------------------------------------------------
+    def update(self, full: bool = False) -> None:
+        """Redraw curve, control polygon, knot points, basis functions and derivatives."""
+        a, curve = self.artists, self.curve
+        knots = np.asarray(curve.knots)
+        start, end = curve.domain
+        breaks = np.unique(knots[(knots >= start) & (knots <= end)])
+        samples = plot.PiecewiseSamples(breaks, SAMPLES)
+        u = samples.times
+        xy = curve(u)
+        a["curve"].set_data(xy[:, 0], xy[:, 1])
+        a["polygon"].set_data(self.points[:, 0], self.points[:, 1])
+        inner = breaks[1:-1]
+        knot_xy = curve(inner) if inner.size else np.empty((0, 2))
+        a["knot_points"].set_data(knot_xy[:, 0], knot_xy[:, 1])
+        basis = samples.gapped(curve.basis(u))
+        gapped_u = samples.gapped_times
+        for line, column in zip(a["basis"], basis.T, strict=True):
+            line.set_data(gapped_u, column)
+        a["knot_marks"].set_data(knots, np.zeros(knots.size))
+        if self.mode == "moved":
+            a["moved_knot"].set_data([self.knot_value], [0.0])
+        else:
+            a["moved_knot"].set_data([], [])
+        a["knot_lines"].set_times(breaks)
+        self.vel.set_data(gapped_u, samples.gapped(curve.derivative(u, 1)))
+        self.acc.set_data(gapped_u, samples.gapped(curve.derivative(u, 2)))
+        self.vel.keys.set_times(breaks)
+        self.acc.keys.set_times(breaks)
+        self.readout.value = self._knots_html(knots)
+        ax = self.axes["curve"]
+        points = np.vstack([self.points, xy])
+        changed = plot.fit_limits(ax, x=points[:, 0], y=points[:, 1], margin=0.1)
+        changed |= plot.fit_limits(self.axes["basis"], x=[start, end], margin=0.03)
+        changed |= self.vel.fit() | self.acc.fit()
+        self._draw(full or changed)
+
+    def _knots_html(self, knots: np.ndarray) -> str:
+        moved = self.moved_index() if self.mode == "moved" else -1
+        entries = [f"<b style='color:{COLORS['key']}'>{_num(k, 2)}</b>" if i == moved
+                   else _num(k, 2) for i, k in enumerate(knots)]
+        values, repeats = np.unique(knots[self.degree + 1: knots.size - self.degree - 1],
+                                    return_counts=True)
+        p = self.degree
+        joins = ", ".join(f"u = {_num(v, 2)}: C{p - m}" if p - m >= 0 else f"u = {_num(v, 2)}: "
+                          "not continuous" for v, m in zip(values, repeats, strict=True))
+        return (
+            "<div style='font-family:monospace;font-size:11px;line-height:1.5'>"
+            f"degree p = {p}, {self.points.shape[0]} points, {knots.size} knots:<br>"
+            f"[{', '.join(entries)}]<br>"
+            f"continuity at the inner knots: {joins or 'none (no inner knot: a Bezier curve)'}"
+            "<br><span style='color:#666'>a knot of multiplicity m joins the pieces with "
+            "C<sup>p&minus;m</sup></span></div>"
+        )
+
+
+def bspline_explorer(
+    points: ArrayLike = ((0.0, 0.0), (0.6, 2.0), (2.0, 2.6), (3.0, 0.6), (4.2, 0.2),
+                         (5.0, 2.2), (6.2, 1.8)),
+    degree: int = 3,
+) -> BSplineExplorer:
+    """A B-spline with degree and knot controls, basis functions and derivatives."""
+    return BSplineExplorer(points, degree)
+
+
+class LocalGlobalExplorer(_FigureExplorer):
+    """Move one key and see which part of each curve changes: local versus global methods.
+
+    The same keys feed Catmull-Rom and the interpolating polynomial (curves through the keys)
+    and a Bezier curve and a cubic B-spline (the keys as control points). Grey dashed: the
+    curves before the move; shaded: where the curve changed. Catmull-Rom changes only between
+    the keys two before and two after the moved one, the B-spline only where the moved point's
+    basis function is non-zero, the polynomial and the Bezier curve everywhere. Below: the
+    velocities (dP/dt, or dy/du for the two parametric curves), before and after.
+    """
+
+    figsize = (9.6, 4.8)
+    TITLES = ("Catmull-Rom (local)", "polynomial (global)", "Bezier (global)",
+              "cubic B-spline (local support)")
+
+    def __init__(self, times, values, key: int = 3, value: float | None = None):
+        super().__init__()
+        curve = curves.CatmullRom(times, values)
+        _one_dimensional("values", curve)
+        self.times = np.array(curve.times)
+        self.original = np.array(curve.values)
+        self.values = self.original.copy()
+        n = self.times.size
+        if n < 5:
+            raise ValueError(f"times needs at least 5 keys for this explorer; got {n}")
+        if not 0 <= int(key) < n:
+            raise ValueError(f"key must be in 0..{n - 1}; got key = {key!r}")
+        self.key = int(key)
+        self.grid_t = np.linspace(self.times[0], self.times[-1], SAMPLES)
+        self.grid_u = np.linspace(0.0, 1.0, SAMPLES)
+        self._samples_t = plot.PiecewiseSamples(self.times, SAMPLES)
+        self.old = self.evaluate(self.original)
+        with plot.lesson_style():
+            moving = self._build()
+        rows = self._build_controls()
+        if value is not None:
+            self.values[self.key] = float(value)
+            self._show_on("value", float(value))
+        self._finish(moving, rows)
+
+    def evaluate(self, values: np.ndarray) -> dict:
+        """Samples of the four curves and their velocities for these key values."""
+        times = self.times
+        control = np.column_stack([times, values])
+        methods = {
+            "catmull-rom": curves.CatmullRom(times, values),
+            "polynomial": curves.Polynomial(times, values),
+            "bezier": curves.Bezier(control),
+            "bspline": curves.BSpline(control, 3),
+        }
+        st = self._samples_t
+        result = {}
+        for name in ("catmull-rom", "polynomial"):
+            curve = methods[name]
+            result[name] = {
+                "x": self.grid_t, "y": curve(self.grid_t),
+                "vx": st.gapped_times, "vy": st.gapped(curve.derivative(st.times)),
+            }
+        bspline = methods["bspline"]
+        knots = np.unique(np.asarray(bspline.knots))
+        su = plot.PiecewiseSamples(knots, SAMPLES)
+        for name, samples in (("bezier", None), ("bspline", su)):
+            curve = methods[name]
+            xy = curve(self.grid_u)
+            u = self.grid_u if samples is None else samples.times
+            velocity = curve.derivative(u)[:, 1]
+            result[name] = {
+                "x": xy[:, 0], "y": xy[:, 1],
+                "vx": u if samples is None else samples.gapped_times,
+                "vy": velocity if samples is None else samples.gapped(velocity),
+            }
+        result["bspline"]["knots"] = knots
+        return result
+
+    def _build(self) -> list:
+        fig = self.figure
+        grid = fig.add_gridspec(2, 4, height_ratios=[1.6, 1.0], hspace=0.38, wspace=0.28,
+                                left=0.045, right=0.99, top=0.93, bottom=0.1)
+        a = self.artists
+        self.axes = {"curves": [], "velocities": []}
+        moving = []
+        names = ("catmull-rom", "polynomial", "bezier", "bspline")
+        for col, name in enumerate(names):
+            ax = plot.style_axes(fig.add_subplot(grid[0, col]), self.TITLES[col], None,
+                                 "P" if col == 0 else None)
+            parametric = name in ("bezier", "bspline")
+            vel = plot.style_axes(fig.add_subplot(grid[1, col]), None,
+                                  "u" if parametric else "time t",
+                                  "dy/du" if parametric else "dP/dt")
+            old = self.old[name]
+            ax.plot(old["x"], old["y"], color=COLORS["old"], linestyle="--", linewidth=1.2)
+            vel.plot(old["vx"], old["vy"], color=COLORS["old"], linestyle="--", linewidth=1.0)
+            band = plot.axes_span(ax)
+            line = ax.plot([], [], color=COLORS["curve"], zorder=3)[0]
+            if parametric:
+                polygon = ax.plot([], [], color=COLORS["polygon"], linewidth=0.7, zorder=2)[0]
+                moving.append(polygon)
+                a[f"{name}_polygon"] = polygon
+            keys = ax.plot([], [], "o", color=COLORS["key"], markersize=4.5, zorder=5)[0]
+            ring = ax.plot([], [], "o", markerfacecolor="none", markeredgecolor="black",
+                           markersize=10, zorder=6)[0]
+            label = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=7,
+                            bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"})
+            panel = plot.DerivativeAxes(vel, key_times=(
+                self.old["bspline"]["knots"] if name == "bspline" else
+                () if name == "bezier" else self.times))
+            panel.cursor.set_visible(False)
+            a[f"{name}_band"], a[f"{name}_curve"] = band, line
+            a[f"{name}_keys"], a[f"{name}_ring"], a[f"{name}_label"] = keys, ring, label
+            a[f"{name}_velocity"] = panel
+            ax.set_xlim(*plot.padded_limits(self.times[0], self.times[-1], 0.04))
+            ax.set_ylim(*plot.padded_limits(self.original.min(), self.original.max(), 0.25))
+            self.axes["curves"].append(ax)
+            self.axes["velocities"].append(vel)
+            moving += [band, line, keys, ring, label, *panel.artists]
+        return moving
+
+    def _build_controls(self) -> list:
+        n = self.times.size
+        low, high, step = _span_range(self.original, self.original.min(), self.original.max())
+        key = _dropdown("key", [(f"key {i}", i) for i in range(n)], self.key)
+        value = _float_slider("its value", self.values[self.key], low, high, step)
+        reset = widgets.Button(description="reset keys", layout=widgets.Layout(width="110px"))
+        reset.on_click(self._on_reset)
+        self.controls["reset"] = reset
+        self._control("key", key, self._on_key)
+        self._control("value", value, self._on_value)
+        return [widgets.HBox([key, value, reset])]
+
+    @guarded
+    def _on_key(self, change) -> None:
+        if self._quiet:
+            return
+        self.key = int(change["new"])
+        self._show_on("value", float(self.values[self.key]))
+        self.update()
+
+    @guarded
+    def _on_value(self, change) -> None:
+        if self._quiet:
+            return
+        values = self.values.copy()
+        values[self.key] = float(change["new"])
+        self.values = values
+        self.update()
+
+    @guarded
+    def _on_reset(self, button) -> None:
+        self.values = self.original.copy()
+        self._show_on("value", float(self.values[self.key]))
+        self.update()
+
+    def update(self, full: bool = False) -> None:
+        """Evaluate the four curves, shade where they changed, redraw."""
+        new, a = self.evaluate(self.values), self.artists
+        changed = False
+        scale = 1e-9 * (1.0 + float(np.max(np.abs(self.values))))
+        for col, name in enumerate(("catmull-rom", "polynomial", "bezier", "bspline")):
+            data, old = new[name], self.old[name]
+            a[f"{name}_curve"].set_data(data["x"], data["y"])
+            a[f"{name}_keys"].set_data(self.times, self.values)
+            a[f"{name}_ring"].set_data([self.times[self.key]], [self.values[self.key]])
+            if f"{name}_polygon" in a:
+                a[f"{name}_polygon"].set_data(self.times, self.values)
+            moved = np.abs(data["y"] - old["y"]) > scale
+            if moved.any():
+                x0, x1 = float(old["x"][moved].min()), float(old["x"][moved].max())
+                plot.set_span(a[f"{name}_band"], x0, x1)
+                everywhere = moved.mean() > 0.97
+                a[f"{name}_label"].set_text("changed: everywhere" if everywhere else
+                                            f"changed: {x0:.2f} < t < {x1:.2f}")
+            else:
+                plot.set_span(a[f"{name}_band"], None, None)
+                a[f"{name}_label"].set_text("unchanged")
+            panel = a[f"{name}_velocity"]
+            panel.set_data(data["vx"], data["vy"])
+            ax = self.axes["curves"][col]
+            changed |= plot.fit_limits(ax, y=np.concatenate([data["y"], old["y"],
+                                                             self.values]), shrink=0.3)
+            changed |= plot.fit_limits(panel.axes, x=data["vx"],
+                                       y=np.concatenate([data["vy"], old["vy"]]), shrink=0.3)
+        self._draw(full or changed)
+
+
+def local_global_explorer(
+    times: ArrayLike = (0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0),
+    values: ArrayLike = (0.6, 1.6, 0.8, 1.8, 1.0, 2.0, 1.2),
+    key: int = 3,
+    value: float | None = 2.6,
+) -> LocalGlobalExplorer:
+    """Move one key; see which part of Catmull-Rom, polynomial, Bezier, B-spline changes."""
+    return LocalGlobalExplorer(times, values, key, value)

@@ -1,0 +1,100 @@
+# kfanim: make lab | make test | make notebooks | make bench | make app
+#
+# Every target sets itself up: the Debian libraries headless VTK needs (installed with apt-get
+# when run as root, otherwise the exact command is printed), a virtual environment in .venv and
+# the package with its lesson and test extras (re-installed only when pyproject.toml changes).
+
+PYTHON ?= python3
+VENV ?= .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.kfanim-installed
+EXTRAS ?= lessons,test
+
+IP ?= 127.0.0.1
+PORT ?= 8888
+APP_PORT ?= 8866
+LAB_ARGS ?=
+BENCH_ARGS ?=
+# Two pytest workers; tests of one file (so the cells of one notebook) stay on one worker.
+PYTEST_WORKERS ?= 2
+PYTEST_ARGS ?=
+JUNIT_XML ?= build/test-results.xml
+
+# Debian packages: EGL and Mesa's software drivers for off-screen VTK; venv for python3 -m venv.
+SYSTEM_PACKAGES ?= libegl1 libgl1-mesa-dri
+ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root,)
+NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
+LINTED := kfanim tests benchmarks notebooks $(wildcard docs/*.py)
+
+# The tools of the environment come first (jupyter, the kernel's python, ruff).
+export PATH := $(abspath $(BIN)):$(PATH)
+
+.PHONY: lab test lint notebooks images bench app system clean
+
+lab: $(STAMP)
+	@echo "JupyterLab opens on the lessons; the URL to open (with its token) is printed below."
+	@echo "Lesson map: http://$(IP):$(PORT)/lab/tree/notebooks/00_index.ipynb"
+	$(BIN)/python -m jupyterlab --ip=$(IP) --port=$(PORT) --ServerApp.root_dir=$(CURDIR) \
+		--LabApp.default_url=/lab/tree/notebooks/00_index.ipynb $(ROOT_FLAG) $(LAB_ARGS)
+
+test: lint
+	@mkdir -p $(dir $(JUNIT_XML))
+	$(BIN)/python -m pytest -n $(PYTEST_WORKERS) --dist loadfile --junitxml=$(JUNIT_XML) \
+		tests notebooks --nbval --nbval-current-env --nbval-sanitize-with tests/sanitize.cfg \
+		$(PYTEST_ARGS)
+
+lint: $(STAMP)
+	$(BIN)/ruff check $(LINTED)
+	$(BIN)/ruff format --check $(LINTED)
+
+# Stored notebook outputs use the static 3D picture, as the notebook tests do.
+notebooks: export KFANIM_3D_BACKEND = image
+notebooks: $(STAMP)
+	$(BIN)/jupyter nbconvert --to notebook --execute --inplace $(NOTEBOOKS)
+	$(MAKE) images
+
+images: $(STAMP)
+	$(BIN)/python docs/make_images.py
+
+bench: $(STAMP)
+	$(BIN)/python -m benchmarks $(BENCH_ARGS)
+
+app: $(STAMP)
+	@echo "The Keyframe Studio: http://$(IP):$(APP_PORT)/"
+	$(BIN)/voila notebooks/studio.ipynb --no-browser --port=$(APP_PORT) --Voila.ip=$(IP)
+
+# The environment: created once, re-installed when pyproject.toml is newer than the stamp.
+$(STAMP): pyproject.toml | system
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install -e '.[$(EXTRAS)]'
+	@touch $@
+
+# System prerequisites of a fresh Debian machine (checked on every run; it takes milliseconds).
+system:
+	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 11))' 2>/dev/null || { \
+		echo "kfanim needs Python 3.11 or newer as '$(PYTHON)' (make PYTHON=python3.12 ...)."; \
+		exit 1; }
+	@missing=""; \
+	if command -v dpkg-query >/dev/null 2>&1; then \
+		for package in $(SYSTEM_PACKAGES); do \
+			dpkg-query -W -f='$${db:Status-Status}\n' $$package 2>/dev/null | grep -qx installed \
+				|| missing="$$missing $$package"; \
+		done; \
+	fi; \
+	if [ ! -x $(BIN)/python ] && ! $(PYTHON) -c 'import ensurepip, venv' 2>/dev/null; then \
+		missing="$$missing python3-venv"; \
+	fi; \
+	if [ -n "$$missing" ]; then \
+		if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+			echo "Installing the Debian packages kfanim needs:$$missing"; \
+			apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y $$missing; \
+		else \
+			echo "kfanim needs these Debian packages:$$missing"; \
+			echo "Install them (as root), then run make again:"; \
+			echo "  sudo apt-get update && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y$$missing"; \
+			exit 1; \
+		fi; \
+	fi
+
+clean:
+	rm -rf $(VENV) build .pytest_cache .ruff_cache .hypothesis

@@ -1,0 +1,601 @@
+"""3D scenes for the orientation lessons and the studio (view layer: pyvista, imports the core).
+
+One ``Viewer`` wraps one off-screen ``pyvista.Plotter``. Meshes are added once; a pose change
+writes new points into the same ``PolyData`` (``Viewer.set_points``) and ``Viewer.render()``
+shows it - never a new plotter per slider move.
+
+How the picture reaches the notebook is decided in ONE place, ``backend()``:
+
+- ``"image"``: the scene is rendered off-screen and the picture (JPEG) is put into an
+  ``ipywidgets.Image``; dragging on it turns the camera (ipyevents), the wheel zooms. Works
+  everywhere a kernel runs (JupyterLab, Voila, nbval, a remote or proxied server).
+- ``"trame"``: pyvista's trame viewer in an iframe, served from the kernel (through
+  jupyter-server-proxy on Binder/JupyterHub).
+
+The environment variable ``KFANIM_3D_BACKEND`` ("image" or "trame") overrides the choice.
+
+Scene helpers: ``WorldAxes`` (the fixed x, y, z axes), ``ObjectAxes`` (the three columns of a
+matrix drawn as arrows from the object's origin: x red, y green, z blue) and ``GimbalRig``
+(three nested rings, the outer one turning the two inside it, the middle one the inner one).
+"""
+
+from __future__ import annotations
+
+import io
+import os
+from collections.abc import Sequence
+
+import ipywidgets as widgets
+import numpy as np
+import pyvista as pv
+from numpy.typing import ArrayLike
+
+from . import rotations
+from ._validate import check_choice
+from .mesh import Mesh, default_mesh
+
+__all__ = [
+    "BACKENDS",
+    "COLORS",
+    "backend",
+    "live_frontend",
+    "Viewer",
+    "WorldAxes",
+    "ObjectAxes",
+    "GimbalRig",
+    "polydata",
+    "pose_strip",
+]
+
+BACKENDS = ("image", "trame")
+
+#: Colours shared by every scene: axes x red, y green, z blue; the lesson's gimbal rings.
+COLORS = {
+    "x": "#d62728",
+    "y": "#2ca02c",
+    "z": "#1f77b4",
+    "yaw": "#8e44ad",  # violet
+    "pitch": "#27ae60",  # green
+    "roll": "#2e86c1",  # blue
+    "mesh": "#d5dbe3",
+    "ghost": "#9aa5b1",
+    "path": "#e67e22",
+}
+
+_AXIS_NAMES = "xyz"
+
+pv.vtk_verbosity("off")  # no X11 warning: every plotter here renders off-screen
+pv.global_theme.allow_empty_mesh = True
+
+
+# -- which backend ----------------------------------------------------------------------------
+def live_frontend() -> bool:
+    """True when a Jupyter server started this kernel for a front-end (JupyterLab, Notebook).
+
+    jupyter_server sets ``JPY_SESSION_NAME`` in the kernel's environment; kernels started by
+    nbclient (nbval, nbconvert) or plain Python do not have it.
+    """
+    return bool(os.environ.get("JPY_SESSION_NAME"))
+
+
+def _trame_usable() -> bool:
+    """The trame viewer can be served: its packages import, and behind JupyterHub the proxy."""
+    try:
+        import trame_pyvista.jupyter  # noqa: F401
+    except ImportError:
+        return False
+    if os.environ.get("JUPYTERHUB_SERVICE_PREFIX"):
+        try:
+            import jupyter_server_proxy  # noqa: F401
+        except ImportError:
+            return False
+    return True
+
+
+#: The backend used in a live front-end when ``KFANIM_3D_BACKEND`` is not set.
+LIVE_DEFAULT = "image"
+
+
+def backend() -> str:
+    """The 3D backend: ``"trame"`` or ``"image"`` (see the module docstring).
+
+    ``KFANIM_3D_BACKEND`` overrides; without a live front-end (nbval, tests, scripts) it is
+    always ``"image"``; in a live front-end it is ``LIVE_DEFAULT`` when trame can be served.
+    """
+    choice = os.environ.get("KFANIM_3D_BACKEND", "").strip().lower()
+    if choice:
+        check_choice("KFANIM_3D_BACKEND", choice, BACKENDS)
+        return choice
+    if not live_frontend():
+        return "image"
+    if LIVE_DEFAULT == "trame" and _trame_usable():
+        return "trame"
+    return "image"
+
+
+def _configure_trame_proxy() -> None:
+    """On Binder/JupyterHub the browser reaches the kernel's trame server through the proxy."""
+    prefix = os.environ.get("JUPYTERHUB_SERVICE_PREFIX")
+    if prefix:
+        pv.global_theme.trame.server_proxy_enabled = True
+        pv.global_theme.trame.server_proxy_prefix = prefix.rstrip("/") + "/proxy/"
+
+
+# -- geometry ---------------------------------------------------------------------------------
+def polydata(mesh: Mesh) -> pv.PolyData:
+    """A new ``PolyData`` with a copy of the mesh's vertices (the render model) and its faces."""
+    return pv.PolyData.from_regular_faces(np.array(mesh.vertices), np.asarray(mesh.faces))
+
+
+def _smooth_normals(poly: pv.PolyData, feature_angle: float = 50.0):
+    """A normals filter on ``poly``: recomputed on every render after the points change."""
+    from vtkmodules.vtkFiltersCore import vtkPolyDataNormals
+
+    normals = vtkPolyDataNormals()
+    normals.SetInputData(poly)
+    normals.SetFeatureAngle(feature_angle)
+    normals.SplittingOn()
+    normals.ConsistencyOn()
+    return normals
+
+
+def _perpendicular_frame(direction: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit vectors perpendicular to the unit ``direction`` and to each other."""
+    helper = np.eye(3)[int(np.argmin(np.abs(direction)))]
+    side = np.cross(direction, helper)
+    side /= np.linalg.norm(side)
+    return side, np.cross(direction, side)
+
+
+# -- the viewer -------------------------------------------------------------------------------
+class Viewer:
+    """One off-screen pyvista plotter and the widget that shows it.
+
+    Parameters
+    ----------
+    size : (width, height)
+        Render size in pixels (the image widget shows it at this size).
+    background : colour
+        Background colour.
+    shape : (rows, columns)
+        Sub-views of one plotter (``subplot(index)`` selects one).
+    backend_name : "image" or "trame", optional
+        Defaults to ``backend()``.
+    """
+
+    def __init__(
+        self,
+        size: tuple[int, int] = (640, 480),
+        background: str = "white",
+        shape: tuple[int, int] = (1, 1),
+        backend_name: str | None = None,
+        quality: int = 90,
+    ) -> None:
+        self.backend = backend() if backend_name is None else backend_name
+        check_choice("backend_name", self.backend, BACKENDS)
+        width, height = (int(s) for s in size)
+        self.size = (width, height)
+        self.shape = tuple(shape)
+        self.quality = int(quality)
+        self.plotter = pv.Plotter(
+            off_screen=True, window_size=[width, height], shape=self.shape, border=False
+        )
+        self.plotter.set_background(background)
+        self.renders = 0
+        self._actors: dict[int, object] = {}
+        self._image: widgets.Image | None = None
+        self._trame_widget = None
+        self._pixels = None
+        self._default_cameras: dict[int, object] = {}
+        self._drag: tuple[float, float] | None = None
+        self._events = []
+        if self.backend == "image":
+            self._image = widgets.Image(
+                format="jpeg",
+                width=width,
+                height=height,
+                layout=widgets.Layout(width=f"{width}px", height=f"{height}px"),
+            )
+            self._image.add_class("kfanim-scene")
+            self._attach_camera_mouse(self._image)
+
+    # -- building the scene ------------------------------------------------------------
+    def subplot(self, index: int | tuple[int, int]) -> None:
+        """Select the sub-view that the next ``add_*`` calls draw into (row-major index)."""
+        if isinstance(index, tuple):
+            self.plotter.subplot(*index)
+        else:
+            self.plotter.subplot(*divmod(int(index), self.shape[1]))
+
+    def add_mesh(self, mesh: Mesh | pv.PolyData, smooth: bool = True, **style) -> pv.PolyData:
+        """Add a mesh (a ``Mesh`` is copied into a new ``PolyData``); returns the PolyData.
+
+        Move it with ``set_points(poly, points)``: the points change in place and, with
+        ``smooth=True``, the normals are recomputed by the pipeline on the next render.
+        """
+        poly = polydata(mesh) if isinstance(mesh, Mesh) else mesh
+        style.setdefault("color", COLORS["mesh"])
+        if smooth:
+            actor = self.plotter.add_mesh(_smooth_normals(poly), **style)
+            actor.prop.interpolation = "phong"
+        else:
+            actor = self.plotter.add_mesh(poly, smooth_shading=False, **style)
+        self._actors[id(poly)] = actor
+        return poly
+
+    def set_visible(self, poly: pv.PolyData, visible: bool) -> None:
+        """Show or hide a mesh added with ``add_mesh``."""
+        self._actors[id(poly)].visibility = bool(visible)
+
+    @staticmethod
+    def set_points(poly: pv.PolyData, points: ArrayLike) -> None:
+        """Write new point coordinates into ``poly`` in place (same object, same buffer)."""
+        poly.points[:] = points
+
+    def add_axes_actor(self, length: float = 1.0, **options) -> WorldAxes:
+        """Draw the fixed world axes in the current sub-view (see ``WorldAxes``)."""
+        return WorldAxes(self, length=length, **options)
+
+    def add_object_axes(self, length: float = 0.7, **options) -> ObjectAxes:
+        """Arrows for the three columns of a matrix (see ``ObjectAxes``)."""
+        return ObjectAxes(self, length=length, **options)
+
+    def add_gimbal_rig(self, order: str = "yxz", **options) -> GimbalRig:
+        """Three nested gimbal rings for Euler angles of ``order`` (see ``GimbalRig``)."""
+        return GimbalRig(self, order=order, **options)
+
+    def add_title(self, text: str, font_size: int = 10) -> None:
+        """A caption at the top of the current sub-view."""
+        self.plotter.add_text(text, position="upper_edge", font_size=font_size, color="#333333")
+
+    def add_path(self, points: ArrayLike, color: str = COLORS["path"], width: float = 3.0):
+        """A polyline (for example the path of the nose tip); returns its PolyData."""
+        line = pv.lines_from_points(np.asarray(points, dtype=float))
+        return self.add_mesh(line, smooth=False, color=color, line_width=width)
+
+    def add_marker(self, point: ArrayLike, radius: float = 0.03, color: str = COLORS["path"]):
+        """A small sphere; move it with ``set_points(marker, marker_template + new_centre)``."""
+        sphere = pv.Sphere(radius=radius, center=tuple(np.asarray(point, dtype=float)),
+                           theta_resolution=12, phi_resolution=12)  # fmt: skip
+        return self.add_mesh(sphere, smooth=False, color=color)
+
+    def look_at(
+        self,
+        position: ArrayLike = (1.7, 1.0, 1.9),
+        focus: ArrayLike = (0.0, 0.0, 0.0),
+        up: ArrayLike = (0.0, 1.0, 0.0),
+        zoom: float = 1.0,
+        all_views: bool = True,
+    ) -> None:
+        """Place the camera (y is up: the lesson's yaw axis); every sub-view by default."""
+        views = range(self.shape[0] * self.shape[1]) if all_views else [None]
+        for index in views:
+            if index is not None:
+                self.subplot(index)
+            camera = self.plotter.camera
+            camera.position = tuple(float(v) for v in position)
+            camera.focal_point = tuple(float(v) for v in focus)
+            camera.up = tuple(float(v) for v in up)
+            camera.zoom(zoom)
+            self.plotter.renderer.reset_camera_clipping_range()
+            self._default_cameras[id(self.plotter.renderer)] = camera.copy()
+        if all_views and len(views) > 1:
+            self.subplot(0)
+
+    # -- showing -----------------------------------------------------------------------
+    @property
+    def widget(self) -> widgets.Widget:
+        """The live view: an ``ipywidgets.Image`` (image backend) or the trame iframe widget."""
+        if self.backend == "image":
+            if self.renders == 0:
+                self.render()
+            return self._image
+        if self._trame_widget is None:
+            self._trame_widget = self._make_trame_widget()
+        return self._trame_widget
+
+    def _make_trame_widget(self):
+        from trame_pyvista.jupyter import show_trame
+
+        _configure_trame_proxy()
+        self._render_window()
+        return show_trame(self.plotter, mode="server", collapse_menu=True, add_menu=False)
+
+    def _render_window(self) -> None:
+        self.plotter.render_window.Render()
+        self.renders += 1
+        self._pixels = None
+
+    def render(self) -> None:
+        """Render the scene and push the new picture to the widget."""
+        self._render_window()
+        if self.backend == "image" and self._image is not None:
+            self._image.value = self._encode(self.pixels(), "jpeg")
+        elif self._trame_widget is not None:
+            self._trame_widget.viewer.update()
+
+    def pixels(self) -> np.ndarray:
+        """The last rendered picture as an (height, width, 3) uint8 array (top row first)."""
+        if self.renders == 0:
+            self._render_window()
+        if self._pixels is None:
+            from vtkmodules.util.numpy_support import vtk_to_numpy
+            from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
+
+            width, height = self.plotter.render_window.GetSize()
+            data = vtkUnsignedCharArray()
+            self.plotter.render_window.GetPixelData(0, 0, width - 1, height - 1, 0, data, 0)
+            self._pixels = vtk_to_numpy(data).reshape(height, width, 3)[::-1].copy()
+        return self._pixels
+
+    def _encode(self, pixels: np.ndarray, fmt: str) -> bytes:
+        from PIL import Image
+
+        buffer = io.BytesIO()
+        if fmt == "jpeg":
+            Image.fromarray(pixels).save(buffer, format="jpeg", quality=self.quality)
+        else:
+            Image.fromarray(pixels).save(buffer, format="png", compress_level=6)
+        return buffer.getvalue()
+
+    def screenshot(self) -> bytes:
+        """PNG bytes of the current scene (renders first when nothing was rendered yet)."""
+        return self._encode(self.pixels(), "png")
+
+    def close(self) -> None:
+        """Release the render window (the viewer cannot render afterwards)."""
+        for event in self._events:
+            event.close()
+        self.plotter.close()
+
+    # -- turning the camera with the mouse (image backend) -----------------------------
+    def _attach_camera_mouse(self, image: widgets.Image) -> None:
+        try:
+            from ipyevents import Event
+        except ImportError:  # pragma: no cover - ipyevents is a lessons dependency
+            return
+        buttons = Event(source=image, watched_events=["mousedown", "mouseup", "mouseleave",
+                                                      "dblclick"])  # fmt: skip
+        moves = Event(source=image, watched_events=["mousemove", "wheel"], wait=30,
+                      throttle_or_debounce="throttle", prevent_default_action=True)  # fmt: skip
+        buttons.on_dom_event(self._on_mouse)
+        moves.on_dom_event(self._on_mouse)
+        self._events = [buttons, moves]
+
+    def _on_mouse(self, event: dict) -> None:
+        try:
+            self.handle_mouse(event)
+        except Exception:  # noqa: BLE001 - a mouse event must never raise into the notebook
+            self._drag = None
+
+    def handle_mouse(self, event: dict) -> None:
+        """Orbit on drag, zoom on wheel, reset on double click (ipyevents DOM event dicts)."""
+        kind = event.get("type")
+        x, y = float(event.get("relativeX", 0.0)), float(event.get("relativeY", 0.0))
+        view = self._view_at(x, y)
+        if kind == "mousedown":
+            self._drag = (x, y)
+        elif kind in ("mouseup", "mouseleave"):
+            self._drag = None
+        elif kind == "dblclick":
+            camera = self._default_cameras.get(id(view))
+            if camera is not None:
+                view.camera = camera.copy()
+                view.reset_camera_clipping_range()
+                self.render()
+        elif kind == "wheel":
+            view.camera.zoom(1.1 if float(event.get("deltaY", 0.0)) < 0 else 1 / 1.1)
+            view.reset_camera_clipping_range()
+            self.render()
+        elif kind == "mousemove" and self._drag is not None and event.get("buttons", 1):
+            dx, dy = x - self._drag[0], y - self._drag[1]
+            self._drag = (x, y)
+            view.camera.azimuth = view.camera.azimuth - 0.5 * dx
+            view.camera.Elevation(float(np.clip(0.5 * dy, -30.0, 30.0)))
+            view.camera.OrthogonalizeViewUp()
+            view.reset_camera_clipping_range()
+            self.render()
+
+    def _view_at(self, x: float, y: float):
+        rows, columns = self.shape
+        column = min(columns - 1, max(0, int(x / self.size[0] * columns)))
+        row = min(rows - 1, max(0, int(y / self.size[1] * rows)))
+        return self.plotter.renderers[row * columns + column]
+
+
+# -- helpers ----------------------------------------------------------------------------------
+class WorldAxes:
+    """The fixed world axes: thin lines along +x, +y, +z with labels (x red, y green, z blue)."""
+
+    def __init__(
+        self,
+        viewer: Viewer,
+        length: float = 1.0,
+        origin: ArrayLike = (0.0, 0.0, 0.0),
+        labels: bool = True,
+        width: float = 2.0,
+    ) -> None:
+        origin = np.asarray(origin, dtype=float)
+        self.lines = []
+        for k, name in enumerate(_AXIS_NAMES):
+            tip = origin + length * np.eye(3)[k]
+            line = pv.Line(origin, tip)
+            viewer.plotter.add_mesh(line, color=COLORS[name], line_width=width, opacity=0.7)
+            self.lines.append(line)
+            if labels:
+                viewer.plotter.add_point_labels(
+                    tip[None, :], [name], font_size=13, text_color=COLORS[name],
+                    shape=None, show_points=False, always_visible=True, bold=True,
+                )  # fmt: skip
+
+
+_ARROW = pv.Arrow(
+    start=(0.0, 0.0, 0.0), direction=(1.0, 0.0, 0.0), tip_length=0.22, tip_radius=0.05,
+    shaft_radius=0.018, tip_resolution=16, shaft_resolution=16, scale=1.0,
+)  # fmt: skip
+
+
+class ObjectAxes:
+    """Arrows for the three columns of a 3x3 matrix, drawn from the object's origin.
+
+    ``update(matrix, origin)`` moves the arrows in place: arrow k runs from ``origin`` to
+    ``origin + length * matrix[:, k]`` (a column longer or shorter than 1 shows as a longer or
+    shorter arrow; the thickness stays). Colours: first column red, second green, third blue.
+    """
+
+    def __init__(
+        self, viewer: Viewer, length: float = 0.7, opacity: float = 1.0, names=_AXIS_NAMES
+    ) -> None:
+        self.viewer = viewer
+        self.length = float(length)
+        self.template = np.array(_ARROW.points)  # along +x from 0 to 1, thin in y and z
+        self.arrows = []
+        for name in names:
+            arrow = _ARROW.copy()
+            viewer.add_mesh(arrow, smooth=False, color=COLORS[name], opacity=opacity)
+            self.arrows.append(arrow)
+        self.update(np.eye(3))
+
+    def update(self, matrix: ArrayLike, origin: ArrayLike = (0.0, 0.0, 0.0)) -> None:
+        """Point arrow k along column k of ``matrix``, starting at ``origin``."""
+        matrix = np.asarray(matrix, dtype=float)
+        origin = np.asarray(origin, dtype=float)
+        along, across, up = (self.template[:, i : i + 1] * self.length for i in range(3))
+        for k, arrow in enumerate(self.arrows):
+            column = matrix[:, k]
+            size = float(np.linalg.norm(column))
+            direction = column / size if size > 1e-12 else np.eye(3)[k]
+            side, other = _perpendicular_frame(direction)
+            arrow.points[:] = origin + along * size * direction + across * side + up * other
+
+    def set_visible(self, visible: bool) -> None:
+        for arrow in self.arrows:
+            self.viewer.set_visible(arrow, visible)
+
+
+def _triangles(poly: pv.PolyData) -> tuple[np.ndarray, np.ndarray]:
+    """Points (n, 3) and triangles (m, 3) of a surface."""
+    surface = poly.triangulate()
+    return np.array(surface.points), surface.faces.reshape(-1, 4)[:, 1:]
+
+
+def _combine(parts: Sequence[pv.PolyData]) -> pv.PolyData:
+    """One triangle surface made of several (their points and faces side by side)."""
+    points, faces, offset = [], [], 0
+    for part in parts:
+        p, f = _triangles(part)
+        points.append(p)
+        faces.append(f + offset)
+        offset += len(p)
+    return pv.PolyData.from_regular_faces(np.concatenate(points), np.concatenate(faces))
+
+
+def _ring_template(
+    radius: float, axis: int, plane_axis: int, tube: float, show_axis: bool
+) -> pv.PolyData:
+    """A ring of ``radius`` in the plane of the unit axes ``axis`` and ``plane_axis``: a torus,
+    the two pivot shafts on ``axis`` (from the ring outwards) and, with ``show_axis``, a thin
+    rod along the whole axis."""
+    torus = pv.ParametricTorus(ringradius=radius, crosssectionradius=tube, u_res=72, v_res=10)
+    normal = 3 - axis - plane_axis  # the third axis
+    frame = np.zeros((3, 3))
+    frame[:, axis], frame[:, plane_axis], frame[:, normal] = np.eye(3)
+    torus.points = np.array(torus.points) @ frame.T  # torus x -> axis, y -> plane, z -> normal
+    direction = np.eye(3)[axis]
+    parts = [torus]
+    for sign in (1.0, -1.0):
+        parts.append(pv.Cylinder(center=direction * sign * (radius + 0.04), direction=direction,
+                                 radius=tube * 1.7, height=0.08, resolution=12))  # fmt: skip
+    if show_axis:
+        parts.append(pv.Cylinder(center=(0.0, 0.0, 0.0), direction=direction, radius=tube * 0.3,
+                                 height=2.0 * radius, resolution=6))  # fmt: skip
+    return _combine(parts)
+
+
+class GimbalRig:
+    """Three nested rings for Euler angles of ``order`` (rotations about the moving axes).
+
+    The outer ring turns about ``order[0]`` and carries the middle ring, which turns about
+    ``order[1]`` and carries the inner ring (``order[2]``), which carries the object: the
+    object's orientation is ``euler_angles(angles, order)``. Each ring lies in the plane of
+    its own axis and the axis of the ring it carries, so at identity the rings are mutually
+    perpendicular; with the middle angle at 90 degrees two rings lie in one plane and the
+    outer and inner axes coincide: gimbal lock. Ring colours: yaw violet, pitch green,
+    roll blue (the lesson's picture).
+    """
+
+    def __init__(
+        self,
+        viewer: Viewer,
+        order: str = "yxz",
+        radii: Sequence[float] = (0.95, 0.84, 0.73),
+        tube: float = 0.014,
+        colors: Sequence[str] = (COLORS["yaw"], COLORS["pitch"], COLORS["roll"]),
+        show_axes: bool = True,
+    ) -> None:
+        rotations.euler_angles(np.zeros(3), order)  # validates the order (ValueError if bad)
+        self.order = order
+        axes = [_AXIS_NAMES.index(c) for c in order]
+        self.rings, self.templates = [], []
+        for i, (radius, color) in enumerate(zip(radii, colors, strict=True)):
+            if i < 2:
+                plane_axis = axes[i + 1]
+            else:
+                plane_axis = next(a for a in range(3) if a not in (axes[1], axes[2]))
+            template = _ring_template(radius, axes[i], plane_axis, tube, show_axes)
+            ring = template.copy()
+            viewer.add_mesh(ring, smooth=False, color=color, specular=0.3)
+            self.rings.append(ring)
+            self.templates.append(np.array(template.points))
+        self.matrices = np.repeat(np.eye(3)[None], 3, axis=0)
+        self.update(np.zeros(3))
+
+    def ring_matrices(self, angles: ArrayLike) -> np.ndarray:
+        """(3, 3, 3): the orientation of the outer, middle and inner ring (core euler_angles)."""
+        angles = np.asarray(angles, dtype=float)
+        partial = np.array([[angles[0], 0, 0], [angles[0], angles[1], 0], angles])
+        return rotations.euler_angles(partial, self.order)
+
+    def update(self, angles: ArrayLike, center: ArrayLike = (0.0, 0.0, 0.0)) -> None:
+        """Turn the rings to the Euler ``angles`` (radians), in place."""
+        self.matrices = self.ring_matrices(angles)
+        center = np.asarray(center, dtype=float)
+        for ring, template, matrix in zip(self.rings, self.templates, self.matrices, strict=True):
+            ring.points[:] = template @ matrix.T + center
+
+
+# -- a row of still pictures ------------------------------------------------------------------
+def pose_strip(
+    matrices: ArrayLike,
+    titles: Sequence[str] | None = None,
+    mesh: Mesh | None = None,
+    size: tuple[int, int] = (240, 220),
+    axes: bool = True,
+    ghost_first: bool = True,
+):
+    """A row of still renders of ``mesh`` under each matrix (an ``IPython.display.Image``).
+
+    For the notebooks' step-by-step pictures: one plotter with one sub-view per matrix, each
+    with the world axes, the object's axes and (``ghost_first``) the first pose as a ghost.
+    """
+    from IPython.display import Image
+
+    stack = np.asarray(matrices, dtype=float).reshape(-1, 3, 3)
+    mesh = default_mesh() if mesh is None else mesh
+    viewer = Viewer(size=(size[0] * len(stack), size[1]), shape=(1, len(stack)),
+                    backend_name="image")  # fmt: skip
+    for index, matrix in enumerate(stack):
+        viewer.subplot(index)
+        if ghost_first and index > 0:
+            viewer.add_mesh(mesh, color=COLORS["ghost"], opacity=0.25)
+        poly = viewer.add_mesh(mesh)
+        viewer.set_points(poly, mesh.transformed(matrix))
+        if axes:
+            WorldAxes(viewer, length=0.75, labels=True)
+            ObjectAxes(viewer, length=0.6).update(matrix)
+        if titles is not None:
+            viewer.add_title(titles[index])
+    viewer.look_at()
+    png = viewer.screenshot()
+    viewer.close()
+    return Image(data=png, format="png")

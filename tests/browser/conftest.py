@@ -1,0 +1,415 @@
+"""Real-browser harness: JupyterLab (or Voila) on 127.0.0.1, driven by Debian's chromium.
+
+Fixtures
+--------
+``chromium_path``  Debian's chromium (``/usr/bin/chromium`` or on PATH). Missing: the test fails
+                   when ``CI=true``, and is skipped with the reason everywhere else.
+``jupyterlab``     a JupyterLab server on a free port with a token, rooted at the repository, with
+                   its own empty config/workspace folders (no old tabs reopen); a ``Server``.
+``voila``          Voila serving notebooks/studio.ipynb on a free port; a ``Server``.
+``browser``        a headless chromium (Playwright, sync API) for the whole session.
+``page``           a fresh browser context and page for one test (nothing kept between tests).
+``shots``          saves numbered screenshots of each step of a test; they are copied to
+                   ``$KFANIM_SHOTS_DIR/<test>/`` (default: ``<pytest basetemp>/shots``).
+
+Helpers
+-------
+``open_notebook(page, server, path)``, ``run_all_cells(page)``, ``errors_on_page(page)``,
+``wait_until_stable(locator)``, ``wait_until_changed(locator, before)``,
+``screenshot_changes(before, after)``, and
+``kernel_eval(page, code)`` (ask the notebook's kernel, e.g. where an explorer draws a key).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import os
+import secrets
+import shutil
+import socket
+import subprocess
+import sys
+import time
+import urllib.error
+import urllib.request
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+    "--disable-quic",
+]
+SERVER_START_TIMEOUT = 90.0  # seconds: a cold JupyterLab on a busy 2-core machine is slow
+RUN_ALL_TIMEOUT = 120.0
+
+
+def pytest_collection_modifyitems(items):
+    here = Path(__file__).parent
+    for item in items:
+        if here in Path(item.path).parents:
+            item.add_marker(pytest.mark.browser)
+
+
+def skip_or_fail(reason: str):
+    """In CI a missing browser (or Playwright) fails the test; elsewhere it is skipped."""
+    if os.environ.get("CI", "").lower() == "true":
+        pytest.fail(f"CI=true and {reason}", pytrace=False)
+    pytest.skip(reason)
+
+
+def find_chromium() -> str | None:
+    for candidate in ("/usr/bin/chromium", "chromium", "chromium-browser"):
+        path = shutil.which(candidate)
+        if path:
+            return path
+    return None
+
+
+@pytest.fixture(scope="session")
+def chromium_path() -> str:
+    path = find_chromium()
+    if path is None:
+        skip_or_fail(
+            "Debian's chromium is not installed (apt-get install chromium); "
+            "the browser tests drive it through Playwright"
+        )
+    return path
+
+
+# -- servers ----------------------------------------------------------------------------------
+@dataclass
+class Server:
+    """A server started for the tests: its base URL, its token and its log file."""
+
+    base_url: str
+    token: str
+    log: Path
+
+    def url(self, path: str = "/", query: str = "") -> str:
+        """An address on the server, with the token so the browser is let in."""
+        parts = [part for part in (query, f"token={self.token}" if self.token else "") if part]
+        return f"{self.base_url}{path}" + ("?" + "&".join(parts) if parts else "")
+
+
+def free_port() -> int:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+def wait_for_http(url: str, process: subprocess.Popen, log: Path, timeout: float) -> None:
+    """Poll ``url`` until it answers 200; fail with the server's log if it dies or times out."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if process.poll() is not None:
+            pytest.fail(f"the server exited ({process.returncode}):\n{log.read_text()[-4000:]}")
+        try:
+            with urllib.request.urlopen(url, timeout=5) as response:
+                if response.status == 200:
+                    return
+        except (urllib.error.URLError, ConnectionError, TimeoutError):
+            pass
+        time.sleep(0.3)
+    pytest.fail(f"the server did not answer {url} in {timeout:.0f} s:\n{log.read_text()[-4000:]}")
+
+
+def start_server(command: list[str], env: dict, log: Path, cwd: Path = REPO) -> subprocess.Popen:
+    handle = log.open("w")
+    process = subprocess.Popen(
+        command, cwd=cwd, env=env, stdout=handle, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL
+    )
+    handle.close()
+    return process
+
+
+def stop_server(process: subprocess.Popen) -> None:
+    process.terminate()
+    try:
+        process.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait(timeout=10)
+
+
+def server_env(home: Path) -> dict:
+    """The environment of a test server: its own Jupyter config, runtime and data folders."""
+    env = dict(os.environ)
+    for name in ("JUPYTER_CONFIG_DIR", "JUPYTER_RUNTIME_DIR", "IPYTHONDIR"):
+        folder = home / name.lower()
+        folder.mkdir(parents=True, exist_ok=True)
+        env[name] = str(folder)
+    # JupyterLab's own settings: no "get notified about Jupyter news?" prompt over the page.
+    settings = home / "lab-settings" / "@jupyterlab" / "apputils-extension"
+    settings.mkdir(parents=True, exist_ok=True)
+    (settings / "notification.jupyterlab-settings").write_text('{"fetchNews": "false"}')
+    env["JUPYTERLAB_SETTINGS_DIR"] = str(home / "lab-settings")
+    env["PYTHONUNBUFFERED"] = "1"
+    return env
+
+
+def root_flag() -> list[str]:
+    return ["--allow-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
+
+
+@contextlib.contextmanager
+def running_jupyterlab(root: Path, home: Path) -> Iterator[Server]:
+    """JupyterLab on 127.0.0.1:<free port> serving ``root``; ``home`` holds its config and log."""
+    port, token = free_port(), secrets.token_hex(16)
+    workspaces = home / "workspaces"
+    workspaces.mkdir(parents=True, exist_ok=True)
+    command = [
+        sys.executable, "-m", "jupyterlab", "--no-browser",
+        "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}", "--ServerApp.port_retries=0",
+        f"--ServerApp.token={token}", f"--ServerApp.root_dir={root}",
+        f"--LabApp.workspaces_dir={workspaces}", "--LabApp.expose_app_in_browser=True",
+        "--LabApp.news_url=", "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
+        *root_flag(),
+    ]  # fmt: skip
+    log = home / "jupyterlab.log"
+    process = start_server(command, server_env(home), log, cwd=root)
+    server = Server(f"http://127.0.0.1:{port}", token, log)
+    try:
+        wait_for_http(server.url("/api/status"), process, log, SERVER_START_TIMEOUT)
+        yield server
+    finally:
+        stop_server(process)
+
+
+@pytest.fixture(scope="session")
+def jupyterlab(chromium_path, tmp_path_factory) -> Iterator[Server]:
+    """JupyterLab serving the repository, for the whole session."""
+    with running_jupyterlab(REPO, tmp_path_factory.mktemp("jupyterlab")) as server:
+        yield server
+
+
+@pytest.fixture(scope="session")
+def voila(chromium_path, tmp_path_factory) -> Iterator[Server]:
+    """Voila serving the Keyframe Studio (notebooks/studio.ipynb) on a free port."""
+    notebook = REPO / "notebooks" / "studio.ipynb"
+    if not notebook.exists():
+        pytest.skip("notebooks/studio.ipynb is not written yet")
+    home = tmp_path_factory.mktemp("voila")
+    port = free_port()
+    command = [
+        sys.executable, "-m", "voila", str(notebook.relative_to(REPO)), "--no-browser",
+        f"--port={port}", "--Voila.ip=127.0.0.1", "--Voila.port_retries=0",
+        "--VoilaConfiguration.show_tracebacks=True",
+    ]  # fmt: skip
+    log = home / "voila.log"
+    process = start_server(command, server_env(home), log)
+    server = Server(f"http://127.0.0.1:{port}", "", log)
+    try:
+        # Any static file answers once the server listens (GET / would run the notebook).
+        wait_for_http(server.url("/voila/static/voila.js"), process, log, SERVER_START_TIMEOUT)
+        yield server
+    finally:
+        stop_server(process)
+
+
+# -- browser ----------------------------------------------------------------------------------
+@pytest.fixture(scope="session")
+def browser(chromium_path):
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        skip_or_fail("Playwright is not installed (pip install -e '.[test]')")
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=chromium_path, args=CHROMIUM_ARGS)
+        yield browser
+        browser.close()
+
+
+@pytest.fixture
+def page(browser):
+    """A new, empty browser context (no cookies, no storage) and one page in it."""
+    context = browser.new_context(viewport={"width": 1280, "height": 1000}, device_scale_factor=1)
+    context.set_default_timeout(30_000)
+    page = context.new_page()
+    yield page
+    context.close()
+
+
+class Shots:
+    """Numbered screenshots of a test's steps: ``shots.take(page_or_locator, "after-drag")``."""
+
+    def __init__(self, folder: Path) -> None:
+        self.folder = folder
+        self.paths: list[Path] = []
+
+    def take(self, target, name: str) -> bytes:
+        path = self.folder / f"{len(self.paths) + 1:02d}-{name}.png"
+        png = target.screenshot(path=str(path))
+        self.paths.append(path)
+        return png
+
+
+@pytest.fixture
+def shots(request, tmp_path, tmp_path_factory):
+    shots = Shots(tmp_path)
+    yield shots
+    if shots.paths:
+        root = os.environ.get("KFANIM_SHOTS_DIR") or tmp_path_factory.getbasetemp() / "shots"
+        target = Path(root) / request.node.name
+        shutil.rmtree(target, ignore_errors=True)
+        target.mkdir(parents=True)
+        for path in shots.paths:
+            shutil.copy2(path, target / path.name)
+        print(f"\nscreenshots of {request.node.name}: {target}")
+
+
+# -- helpers ----------------------------------------------------------------------------------
+def open_notebook(page, server: Server, path: str) -> None:
+    """Open ``notebooks/<path>`` in JupyterLab in a fresh workspace (``?reset``)."""
+    name = path if path.endswith(".ipynb") else f"{path}.ipynb"
+    page.goto(server.url(f"/lab/tree/notebooks/{name}", "reset"))
+    page.wait_for_function(
+        """() => {
+            const app = window.jupyterapp;
+            const panel = app && app.shell.currentWidget;
+            return panel && panel.content && panel.content.model && panel.sessionContext
+                && panel.sessionContext.session && panel.sessionContext.session.kernel
+                && panel.sessionContext.session.kernel.connectionStatus === 'connected'
+                && panel.sessionContext.session.kernel.status === 'idle';
+        }""",
+        timeout=SERVER_START_TIMEOUT * 1000,
+    )
+
+
+def notebook_state(page) -> dict:
+    """Kernel status and the execution count of every code cell of the current notebook."""
+    return page.evaluate(
+        """() => {
+            const panel = window.jupyterapp.shell.currentWidget;
+            const cells = Array.from(panel.content.model.cells);
+            const code = cells.filter(cell => cell.type === 'code');
+            return {
+                kernel: panel.sessionContext.session.kernel.status,
+                counts: code.map(cell => cell.executionCount),
+            };
+        }"""
+    )
+
+
+def run_all_cells(page, timeout: float = RUN_ALL_TIMEOUT) -> dict:
+    """Run > Run All Cells, as a student would; wait for an idle kernel and every cell counted."""
+    page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
+    page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
+    deadline = time.monotonic() + timeout
+    page.wait_for_timeout(500)
+    while time.monotonic() < deadline:
+        state = notebook_state(page)
+        if state["kernel"] == "idle" and all(count for count in state["counts"]):
+            page.wait_for_timeout(500)  # let the last outputs and widget views render
+            return state
+        page.wait_for_timeout(250)
+    raise AssertionError(f"Run All Cells did not finish in {timeout:.0f} s: {notebook_state(page)}")
+
+
+KERNEL_EVAL_JS = """async (code) => {
+    const kernel = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
+    const future = kernel.requestExecute({code, silent: false, store_history: false});
+    let text = '';
+    future.onIOPub = msg => {
+        if (msg.header.msg_type === 'stream') text += msg.content.text;
+        if (msg.header.msg_type === 'error') {
+            text += `KERNEL-ERROR ${msg.content.ename}: ${msg.content.evalue}`;
+        }
+    };
+    await future.done;
+    return text;
+}"""
+
+
+def kernel_eval(page, code: str):
+    """Run ``code`` in the open notebook's kernel (no cell, no history); its printed JSON.
+
+    For what a test cannot see on the page, e.g. where an explorer draws a key. The code must
+    ``print(json.dumps(...))`` one value.
+    """
+    text = page.evaluate(KERNEL_EVAL_JS, code)
+    if "KERNEL-ERROR" in text:
+        raise AssertionError(f"kernel code failed: {text}")
+    return json.loads(text)
+
+
+ERRORS_JS = """() => {
+    const problems = [];
+    const panel = window.jupyterapp.shell.currentWidget;
+    Array.from(panel.content.model.cells).forEach((cell, index) => {
+        if (cell.type !== 'code') return;
+        for (let i = 0; i < cell.outputs.length; i++) {
+            const output = cell.outputs.get(i).toJSON();
+            if (output.output_type === 'error') {
+                problems.push(`cell ${index}: ${output.ename}: ${output.evalue}`);
+            } else if (output.output_type === 'stream' && output.name === 'stderr'
+                       && /Traceback|Error/.test(output.text)) {
+                problems.push(`cell ${index} stderr: ${String(output.text).slice(0, 500)}`);
+            }
+        }
+    });
+    const selectors = ['.kfanim-error', '.jupyter-widgets-error-widget'];
+    for (const selector of selectors) {
+        document.querySelectorAll(selector).forEach(node => {
+            problems.push(`${selector}: ${node.textContent.trim().slice(0, 300)}`);
+        });
+    }
+    document.querySelectorAll('.jp-OutputArea-output').forEach(node => {
+        const text = node.textContent;
+        if (/Error displaying widget|model not found|Failed to load model class/.test(text)) {
+            problems.push(`widget: ${text.trim().slice(0, 300)}`);
+        }
+    });
+    return problems;
+}"""
+
+
+def errors_on_page(page) -> list[str]:
+    """Every error a student would see: tracebacks, stderr errors, broken or failing widgets."""
+    return page.evaluate(ERRORS_JS)
+
+
+def wait_until_stable(locator, timeout: float = 10.0, interval: float = 0.25) -> bytes:
+    """Screenshots of ``locator`` until two successive ones are equal; the last one."""
+    deadline = time.monotonic() + timeout
+    previous = locator.screenshot()
+    while time.monotonic() < deadline:
+        time.sleep(interval)
+        current = locator.screenshot()
+        if current == previous:
+            return current
+        previous = current
+    raise AssertionError(f"{locator} kept changing for {timeout:.0f} s")
+
+
+def wait_until_changed(locator, before: bytes, timeout: float = 15.0) -> bytes:
+    """Screenshots of ``locator`` until one differs from ``before``, then until it is stable."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if screenshot_changes(before, locator.screenshot()) > 0:
+            return wait_until_stable(locator)
+        time.sleep(0.2)
+    raise AssertionError(f"{locator} did not change in {timeout:.0f} s")
+
+
+def screenshot_changes(before: bytes, after: bytes) -> float:
+    """Fraction of pixels that differ between two PNG screenshots (1.0 if the sizes differ)."""
+    import numpy as np
+    from PIL import Image
+
+    first = np.asarray(Image.open(io.BytesIO(before)).convert("RGB"), dtype=np.int16)
+    second = np.asarray(Image.open(io.BytesIO(after)).convert("RGB"), dtype=np.int16)
+    if first.shape != second.shape:
+        return 1.0
+    return float(np.mean(np.any(np.abs(first - second) > 8, axis=-1)))

@@ -1,0 +1,147 @@
+"""The benchmark runner: discovery, one table, failures reported (not the speed itself)."""
+
+from __future__ import annotations
+
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from benchmarks import __main__ as runner
+from benchmarks._harness import Comparison, Latency
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def fake_rows():
+    return [
+        Comparison("hermite 10^6", 0.010, "scipy CubicHermiteSpline", 0.020),  # ratio 0.5
+        Comparison("bspline 10^6", 0.030, "scipy BSpline", 0.020),  # ratio 1.5: not met
+        Latency("hermite explorer", 4.2, 7.9, 16.0),
+        Latency("gimbal explorer", 61.0, 80.5, 50.0),  # not met
+    ]
+
+
+def test_table_puts_comparisons_side_by_side():
+    table = runner.format_table(fake_rows())
+    lines = table.splitlines()
+    header = next(line for line in lines if line.startswith("benchmark"))
+    assert [c.strip() for c in header.split("|")] == [
+        "benchmark", "kfanim median", "reference", "reference median", "ratio", "target", "met",
+    ]  # fmt: skip
+    row = next(line for line in lines if line.startswith("hermite 10^6"))
+    assert [c.strip() for c in row.split("|")] == [
+        "hermite 10^6", "10 ms", "scipy CubicHermiteSpline", "20 ms", "0.50", "<= 1", "yes",
+    ]  # fmt: skip
+    row = next(line for line in lines if line.startswith("bspline 10^6"))
+    assert row.split("|")[-1].strip() == "NO"
+    assert row.split("|")[4].strip() == "1.50"
+
+
+def test_table_shows_latency_median_and_p95():
+    lines = runner.format_table(fake_rows()).splitlines()
+    header = next(line for line in lines if line.startswith("update latency"))
+    assert [c.strip() for c in header.split("|")] == [
+        "update latency", "median ms", "p95 ms", "target", "met",
+    ]  # fmt: skip
+    row = next(line for line in lines if line.startswith("gimbal explorer"))
+    assert [c.strip() for c in row.split("|")] == [
+        "gimbal explorer",
+        "61.0",
+        "80.5",
+        "<= 50 ms",
+        "NO",
+    ]
+
+
+def test_table_columns_line_up_and_counts_targets():
+    lines = runner.format_table(fake_rows()).splitlines()
+    rows = [line for line in lines if "|" in line]
+    # The name column has one width in both parts of the table.
+    assert len({line.index("|") for line in rows}) == 1
+    assert lines[-1] == "targets met: 2, not met: 2"
+
+
+def test_table_reports_failed_modules():
+    failures = [runner.Failure("bench_broken", "RuntimeError: boom")]
+    table = runner.format_table(fake_rows()[:1], failures)
+    assert "FAILED bench_broken: RuntimeError: boom" in table
+    assert table.splitlines()[-1] == "targets met: 1, not met: 0, modules failed: 1"
+    assert "no benchmark rows" in runner.format_table([], failures)
+
+
+@pytest.mark.parametrize(
+    ("seconds", "text"),
+    [(2.5, "2.5 s"), (0.0123, "12.3 ms"), (4.56e-5, "45.6 us"), (8.5e-7, "850 ns")],
+)
+def test_durations_have_readable_units(seconds, text):
+    assert runner.format_duration(seconds) == text
+
+
+def test_discovery_finds_every_bench_module_of_the_repository():
+    expected = sorted(path.stem for path in (REPO / "benchmarks").glob("bench_*.py"))
+    assert runner.discover() == expected
+    assert all(name.startswith("bench_") for name in runner.discover())
+
+
+@pytest.fixture
+def fake_package(tmp_path, monkeypatch):
+    """A package with two benchmark modules (one broken) and two files that are not ones."""
+    package = tmp_path / "fakebench"
+    package.mkdir()
+    (package / "__init__.py").write_text("")
+    (package / "_harness.py").write_text("")
+    (package / "helpers.py").write_text("")
+    (package / "bench_ok.py").write_text(
+        textwrap.dedent(
+            """
+            from benchmarks._harness import Comparison, Latency
+
+            def run(quick=False):
+                assert quick
+                return [Comparison("ok", 1.0, "ref", 2.0), Latency("ok view", 1.0, 2.0, 16.0)]
+            """
+        )
+    )
+    (package / "bench_broken.py").write_text(
+        "def run(quick=False):\n    raise RuntimeError('boom')\n"
+    )
+    (package / "bench_wrong.py").write_text("def run(quick=False):\n    return [42]\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    yield package
+    for name in [name for name in sys.modules if name.split(".")[0] == "fakebench"]:
+        del sys.modules[name]
+
+
+def test_discovery_takes_only_bench_modules(fake_package):
+    assert runner.discover(fake_package) == ["bench_broken", "bench_ok", "bench_wrong"]
+
+
+def test_select_by_name_with_or_without_prefix():
+    names = ["bench_curves", "bench_rotations"]
+    assert runner.select(names, None) == names
+    assert runner.select(names, ["rotations"]) == ["bench_rotations"]
+    assert runner.select(names, ["bench_curves"]) == ["bench_curves"]
+    with pytest.raises(ValueError, match=r"unknown benchmark\(s\) \['bench_nope'\]"):
+        runner.select(names, ["nope"])
+
+
+def test_a_failing_module_is_reported_and_the_others_still_run(fake_package, capsys):
+    names = runner.discover(fake_package)
+    rows, failures = runner.run_modules(names, quick=True, package="fakebench")
+    assert [row.name for row in rows] == ["ok", "ok view"]
+    assert [(f.module, f.error) for f in failures] == [
+        ("bench_broken", "RuntimeError: boom"),
+        ("bench_wrong", "TypeError: run() returned 42; expected Comparison or Latency rows"),
+    ]
+    assert "Traceback" in capsys.readouterr().err
+
+
+def test_main_exits_non_zero_when_a_module_fails(fake_package, monkeypatch, capsys):
+    monkeypatch.setattr(runner, "PACKAGE", "fakebench")
+    monkeypatch.setattr(runner, "DIRECTORY", fake_package)
+    assert runner.main(["--quick", "--only", "ok"]) == 0
+    assert runner.main(["--quick"]) == 1
+    out = capsys.readouterr().out
+    assert "FAILED bench_broken: RuntimeError: boom" in out
