@@ -99,6 +99,12 @@ def check_order(order: str) -> str:
     An order with the same axis twice in a row (``"xxy"``) is refused: two successive rotations
     about one axis add up to a single rotation, so only two degrees of freedom remain.
     """
+    if isinstance(order, str) and len(order) == 3 and not set(order) - set("XYZ"):
+        raise ValueError(
+            f"order must be lowercase letters x, y, z; got {order!r}. For turns about the moving "
+            f"axes (scipy's uppercase {order!r}) use euler_angles or kind='euler' with "
+            f"{order.lower()!r}"
+        )
     if not isinstance(order, str) or len(order) != 3 or set(order) - set("xyz"):
         raise ValueError(
             f"order must be three of the letters x, y, z (lowercase), such as 'xyz' or 'zxz'; "
@@ -380,7 +386,8 @@ def angles_from_matrix(
     Gimbal lock (middle angle within ``GIMBAL_LOCK_TOLERANCE`` of +-pi/2, or of 0 or pi for proper
     orders): the first and last axes line up and only their sum (or difference) is defined. The
     **last angle** ``angles[..., 2]`` **is set to 0** and the first angle absorbs the rest, so the
-    matrix is still reproduced. A ``GimbalLockWarning`` is emitted, unless
+    matrix is still reproduced (to about twice the distance from the lock, at most ~2e-9).
+    Outside the tolerance the half-angle formulas are accurate to rounding right up to the lock. A ``GimbalLockWarning`` is emitted, unless
     ``return_locked=True``: then ``(angles, locked)`` is returned with ``locked`` a boolean array
     of the leading shape, and no warning.
 
@@ -668,14 +675,12 @@ def _reorthonormalize_cross(M: np.ndarray) -> np.ndarray:
     scale = np.linalg.norm(M, axis=(-2, -1))
     a_len = np.linalg.norm(a_tilde, axis=-1)
     c_len = np.linalg.norm(c_tilde, axis=-1)
-    for bad, what in (
-        (a_len <= _DEGENERATE * scale, "its first column a~ is zero"),
-        (c_len <= _DEGENERATE * scale, "its third column c~ is zero"),
-    ):
+    for bad, what in ((a_len <= _DEGENERATE * scale, "first column a~"),
+                      (c_len <= _DEGENERATE * scale, "third column c~")):  # fmt: skip
         if bad.any():
             raise ValueError(
-                f"M{_first_index(bad)} cannot be re-orthonormalized with method 'cross': {what} "
-                f"(M = {np.array2string(M[np.unravel_index(np.argmax(bad), bad.shape)] if bad.ndim else M, precision=4)})"  # noqa: E501
+                f"M{_first_index(bad)} cannot be re-orthonormalized with method 'cross': its "
+                f"{what} is zero, so it gives no direction"
             )
     a = a_tilde / a_len[..., None]
     b = np.cross(c_tilde, a)
@@ -696,10 +701,11 @@ def _reorthonormalize_svd(M: np.ndarray) -> np.ndarray:
     U, sigma, Vt = np.linalg.svd(M)
     degenerate = sigma[..., 1] <= _DEGENERATE * np.maximum(sigma[..., 0], np.finfo(float).tiny)
     if degenerate.any():
+        index = np.unravel_index(np.argmax(degenerate), degenerate.shape)
         raise ValueError(
-            f"M{_first_index(degenerate)} cannot be re-orthonormalized with method 'svd': its rank "
-            f"is below 2 (singular values {np.array2string(sigma[np.unravel_index(np.argmax(degenerate), degenerate.shape)] if degenerate.ndim else sigma, precision=4)}), "  # noqa: E501
-            f"so no single nearest rotation exists"
+            f"M{_first_index(degenerate)} cannot be re-orthonormalized with method 'svd': its "
+            f"rank is below 2 (singular values {np.array2string(sigma[index], precision=4)}), so "
+            f"no single nearest rotation exists"
         )
     sign = np.sign(np.linalg.det(U @ Vt))
     U = U.copy()
@@ -734,10 +740,14 @@ def reorthonormalize(M: ArrayLike, method: str = "cross") -> np.ndarray:
 # quaternions (w, x, y, z)
 
 
+def _unit(name: str, q: ArrayLike) -> np.ndarray:
+    q = _as_quaternions(name, q)
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
 def quat_normalize(q: ArrayLike) -> np.ndarray:
     """``q / |q|``; a zero quaternion raises ``ValueError``."""
-    q = _as_quaternions("q", q)
-    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+    return _unit("q", q)
 
 
 def quat_conjugate(q: ArrayLike) -> np.ndarray:
@@ -883,7 +893,7 @@ def nlerp(q1: ArrayLike, q2: ArrayLike, u: ArrayLike) -> np.ndarray:
 
     ``q2' = -q2`` when ``q1 . q2 < 0``. Shapes broadcast like ``slerp``.
     """
-    q1, q2 = quat_normalize(q1), quat_normalize(q2)
+    q1, q2 = _unit("q1", q1), _unit("q2", q2)
     u = check_parameter("u", u)[..., None]
     dot = np.einsum("...i,...i->...", q1, q2)
     q2 = q2 * np.where(dot < 0, -1.0, 1.0)[..., None]
@@ -899,7 +909,7 @@ def slerp(q1: ArrayLike, q2: ArrayLike, u: ArrayLike) -> np.ndarray:
     rotation turns by ``2 W``). Below ``W = 1e-9`` it is nlerp (the same to rounding).
     Shapes broadcast: keys (4,) and ``u`` (m,) give (m, 4); keys (n, 4) and ``u`` (n,) pair up.
     """
-    q1, q2 = quat_normalize(q1), quat_normalize(q2)
+    q1, q2 = _unit("q1", q1), _unit("q2", q2)
     u = check_parameter("u", u)
     dot = np.einsum("...i,...i->...", q1, q2)
     q2 = q2 * np.where(dot < 0, -1.0, 1.0)[..., None]
@@ -981,7 +991,9 @@ def _path_rotations(rotations: ArrayLike, u: ArrayLike) -> tuple[np.ndarray, np.
     check_finite("u", u)
     if (np.diff(u) <= 0).any():
         i = int(np.argmax(np.diff(u) <= 0)) + 1
-        raise ValueError(f"u must be strictly increasing; u[{i}] = {u[i]} is not > u[{i - 1}]")
+        raise ValueError(
+            f"u must be strictly increasing; u[{i}] = {u[i]} is not > u[{i - 1}] = {u[i - 1]}"
+        )
     return matrices, u
 
 

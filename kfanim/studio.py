@@ -498,6 +498,7 @@ class Studio(Explorer):
         pose = self.animation.pose(self.time)
         self.mesh.transformed(pose[:3, :3], pose[:3, 3], out=self._body_points)
         self.viewer.set_points(self.body, self._body_points)
+        self.viewer.plotter.renderer.reset_camera_clipping_range()
         self.viewer.render()
         for cursor in (self.timeline_cursor, self.graph_cursor):
             cursor.set_xdata([self.time, self.time])

@@ -250,11 +250,14 @@ def test_orientation_angles_are_the_keys_at_the_keys_and_give_the_matrices(mode)
 
 
 def test_orientation_angles_run_continuously_through_large_key_angles():
-    angles = np.array([[0.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 4.0, 1.0], [0.0, 6.5, 0.0]])
-    track = Track("orientation", [0.0, 1.0, 2.0, 3.0], angles, "slerp")
-    values = track(np.linspace(0.0, 3.0, 601))
-    assert np.abs(np.diff(values, axis=0)).max() < 0.1
-    np.testing.assert_allclose(track([0.0, 1.0, 2.0, 3.0]), angles, atol=1e-9)
+    # a loop: the pitch passes +-90 degrees (where principal angles flip) and goes on to 360
+    pitch = np.linspace(0.0, 2 * np.pi, 7)
+    angles = np.column_stack([np.zeros(7), pitch, 0.1 * np.sin(pitch)])
+    for mode in ("slerp", "matrix-lerp-reortho"):
+        track = Track("orientation", np.arange(7.0), angles, mode)
+        values = track(np.linspace(0.0, 6.0, 1201))
+        assert np.abs(np.diff(values, axis=0)).max() < 0.3  # no pi flips, no 2 pi wraps
+        np.testing.assert_allclose(track(np.arange(7.0)), angles, atol=1e-9)
 
 
 def test_matrices_and_derivative_need_the_right_kind():

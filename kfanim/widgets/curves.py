@@ -291,7 +291,6 @@ class LinearExplorer(_FigureExplorer):
                          fontsize=8)
         ax1.set_xlim(*plot.padded_limits(times[0], times[-1], 0.04))
         ax1.set_ylim(*plot.padded_limits(values.min(), values.max(), 0.15))
-        ax2.set_aspect("equal", adjustable="datalim")
         ax2.set_xlim(*plot.padded_limits(points[:, 0].min(), points[:, 0].max(), 0.12))
         ax2.set_ylim(*plot.padded_limits(points[:, 1].min(), points[:, 1].max(), 0.12))
         self.vel1 = plot.DerivativeAxes(vel1, key_times=times)
@@ -302,7 +301,7 @@ class LinearExplorer(_FigureExplorer):
         self.vel1.set_data(samples.gapped_times, samples.gapped(self.line1.derivative(samples.times)))
         self.vel2.set_data(samples.gapped_times, samples.gapped(self.line2.derivative(samples.times)))
         self.vel1.fit()
-        self.vel2.fit()
+        self.vel2.fit(x=times)
         a = self.artists
         a["span"] = plot.axes_span(ax1)
         a["segment1"] = ax1.plot([], [], color=COLORS["segment"], linewidth=4, alpha=0.7)[0]
@@ -427,8 +426,8 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
         a = self.artists
         a["span"] = plot.axes_span(ax)
         a["curve"] = ax.plot([], [], color=COLORS["curve"], zorder=3)[0]
-        a["segment"] = ax.plot([], [], color=COLORS["segment"], linewidth=3.5, alpha=0.6,
-                               zorder=2.5)[0]
+        a["segment"] = ax.plot([], [], color=COLORS["segment"], linewidth=3.5, alpha=0.55,
+                               zorder=3.5)[0]
         a["tangent_lines"] = ax.plot([], [], color=COLORS["tangent"], linewidth=1.2,
                                      zorder=4)[0]
         a["handles"] = ax.plot([], [], "s", color=COLORS["handle"], markersize=6, zorder=5)[0]
@@ -756,7 +755,7 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
                                 markersize=12, zorder=6)[0]
         a["label"] = ax.text(0.01, 0.97, "", transform=ax.transAxes, va="top", fontsize=7.5,
                              bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"})
-        ax.legend(loc="lower right", ncols=2, fontsize=6.5)
+        ax.legend(loc="upper right", ncols=2, fontsize=6.5)
         self.vel = plot.DerivativeAxes(vel, key_times=self.times)
         self.acc = plot.DerivativeAxes(acc, colors=(COLORS["acceleration"],),
                                        key_times=self.times)
@@ -1076,7 +1075,6 @@ class BezierExplorer(_MouseDrag, _FigureExplorer):
         a["label"] = ax.text(0.01, 0.99, "", transform=ax.transAxes, va="top", fontsize=7.5,
                              bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"})
         ax.legend(loc="lower right", fontsize=6.5)
-        ax.set_aspect("equal", adjustable="datalim")
         self._fit_plane(ax)
         for i in range(degree + 1):
             basis.plot(self.grid, curves.bernstein(degree, i, self.grid), linewidth=1.2,
@@ -1224,7 +1222,6 @@ class BSplineExplorer(_MouseDrag, _FigureExplorer):
         a["knot_points"] = ax.plot([], [], "D", color="black", markersize=4, zorder=5,
                                    label="P(knot)")[0]
         ax.legend(loc="lower right", fontsize=6.5)
-        ax.set_aspect("equal", adjustable="datalim")
         a["basis"] = [basis.plot([], [], linewidth=1.2, color=plot.basis_color(i, count))[0]
                       for i in range(count)]
         a["knot_marks"] = basis.plot([], [], "^", color="black", markersize=5, zorder=5,
@@ -1536,10 +1533,243 @@ class LocalGlobalExplorer(_FigureExplorer):
 
 
 def local_global_explorer(
-    times: ArrayLike = (0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0),
-    values: ArrayLike = (0.6, 1.6, 0.8, 1.8, 1.0, 2.0, 1.2),
-    key: int = 3,
-    value: float | None = 2.6,
+    times: ArrayLike = (0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0),
+    values: ArrayLike = (0.6, 1.2, 0.9, 1.4, 1.0, 1.5, 1.1, 0.8, 1.3),
+    key: int = 4,
+    value: float | None = 2.2,
 ) -> LocalGlobalExplorer:
     """Move one key; see which part of Catmull-Rom, polynomial, Bezier, B-spline changes."""
     return LocalGlobalExplorer(times, values, key, value)
+
+
+# =========================================================================================
+# 01: key frames and avars
+# =========================================================================================
+
+DEFAULT_AVARS = {
+    # name: (times, values, interpolation); a car drives, jumps, lands, its lights dim
+    "x": ((0, 1, 2, 3, 4, 5), (0.0, 1.5, 3.5, 5.5, 7.0, 8.0), "catmull-rom"),
+    "y": ((0, 1, 2, 3, 4, 5), (0.0, 0.0, 1.4, 0.2, 0.0, 0.0), "catmull-rom"),
+    "angle": ((0, 1, 2, 3, 4, 5), (0.0, 0.0, 12.0, -15.0, 0.0, 0.0), "catmull-rom"),
+    "squash": ((0, 1, 2, 3, 4, 5), (1.0, 1.0, 1.08, 0.8, 1.0, 1.0), "catmull-rom"),
+    "light": ((0, 1, 2, 3, 4, 5), (0.0, 1.0, 1.0, 0.4, 0.4, 1.0), "linear"),
+    "camera": ((0, 1, 2, 3, 4, 5), (2.5, 2.5, 4.0, 5.5, 6.5, 6.5), "catmull-rom"),
+}
+AVAR_LABELS = {
+    "x": "position x (m)", "y": "position y (m)", "angle": "orientation (deg)",
+    "squash": "shape: squash", "light": "light (0..1)", "camera": "camera x (m)",
+}
+_INTERPOLATIONS = {"linear": curves.Linear, "catmull-rom": curves.CatmullRom}
+
+
+def _car_parts():
+    """The car's patches in its own frame (origin between the wheels on the ground)."""
+    from matplotlib.patches import Circle, Polygon, Rectangle
+
+    return {
+        "cone": Polygon([(0.9, 0.5), (2.6, 1.0), (2.6, 0.0)], closed=True, facecolor="#ffd54f",
+                        edgecolor="none", alpha=0.0, zorder=2),
+        "body": Rectangle((-0.95, 0.22), 1.9, 0.45, facecolor="#c62828", edgecolor="#5d1010",
+                          linewidth=1.0, zorder=3),
+        "cabin": Polygon([(-0.55, 0.67), (-0.3, 1.02), (0.35, 1.02), (0.6, 0.67)], closed=True,
+                         facecolor="#90caf9", edgecolor="#5d1010", linewidth=1.0, zorder=3),
+        "rear": Circle((-0.55, 0.2), 0.2, facecolor="#212121", zorder=4),
+        "front": Circle((0.55, 0.2), 0.2, facecolor="#212121", zorder=4),
+        "lamp": Circle((0.9, 0.5), 0.08, facecolor="#fff59d", edgecolor="#795548", zorder=4),
+    }
+
+
+class AvarsExplorer(_FigureExplorer):
+    """A small scene whose state is a snapshot of its avars, each key-framed on a timeline.
+
+    Avars: the car's position x, y, its orientation (degrees), its shape (squash: height
+    times s, length divided by s), the light of its lamp, and the camera's x (the dashed
+    frame). Each avar is one ``kfanim.curves`` curve through its keys; the timeline shows them
+    with their keys and a time cursor. Scrub the time slider (or press play) and the scene
+    moves.
+    """
+
+    figsize = (8.0, 5.6)
+
+    def __init__(self, avars: dict | None = None, t: float = 1.5, interpolation: str = "keyed"):
+        super().__init__()
+        check_choice("interpolation", interpolation, ("keyed", "linear", "catmull-rom"))
+        spec = DEFAULT_AVARS if avars is None else avars
+        missing = [name for name in DEFAULT_AVARS if name not in spec]
+        if missing:
+            raise ValueError(f"avars must give keys for {list(DEFAULT_AVARS)}; missing {missing}")
+        self.keys = {}
+        for name in DEFAULT_AVARS:
+            times, values, method = spec[name]
+            check_choice(f"avars[{name!r}] interpolation", method, tuple(_INTERPOLATIONS))
+            curve = curves.Linear(times, values)  # validates the keys
+            self.keys[name] = (np.array(curve.times), np.array(curve.values), method)
+        self.interpolation = interpolation
+        self.curves = self._make_curves()
+        self.start = min(float(keys[0][0]) for keys in self.keys.values())
+        self.end = max(float(keys[0][-1]) for keys in self.keys.values())
+        self.t = float(check_parameter("t", t, self.start, self.end))
+        self.fps = 25.0
+        self.readout = widgets.HTML()
+        with plot.lesson_style():
+            moving = self._build()
+        self._finish(moving, self._build_controls())
+
+    def _make_curves(self) -> dict:
+        made = {}
+        for name, (times, values, method) in self.keys.items():
+            method = method if self.interpolation == "keyed" else self.interpolation
+            made[name] = _INTERPOLATIONS[method](times, values)
+        return made
+
+    def snapshot(self, t: float) -> dict:
+        """The object state at time t: every avar's value (a float each)."""
+        return {name: float(curve(t)) for name, curve in self.curves.items()}
+
+    # -- building ---------------------------------------------------------------------------
+    def _build(self) -> list:
+        from matplotlib.patches import Rectangle
+
+        fig = self.figure
+        grid = fig.add_gridspec(4, 2, height_ratios=[2.3, 1.0, 1.0, 1.0], hspace=0.55,
+                                wspace=0.18, left=0.07, right=0.98, top=0.95, bottom=0.07)
+        scene = fig.add_subplot(grid[0, :])
+        plot.style_axes(scene, "scene: the object state is a snapshot of its avars")
+        scene.grid(False)
+        box = scene.get_position()  # equal scales on x and y without shrinking the axes
+        width, height = box.width * fig.get_figwidth(), box.height * fig.get_figheight()
+        scene.set_xlim(-1.6, 11.0)
+        scene.set_ylim(-0.45, -0.45 + 12.6 * height / width)
+        scene.axhline(0.0, color="#6d4c41", linewidth=2.0, zorder=1)
+        scene.fill_between([-2, 12], -1, 0, color="#d7ccc8", zorder=0.5)
+        a = self.artists
+        self.parts = _car_parts()
+        for patch in self.parts.values():
+            scene.add_patch(patch)
+        a.update({f"car_{name}": patch for name, patch in self.parts.items()})
+        a["camera"] = Rectangle((0, 0), 6.0, 2.4, fill=False, edgecolor="#455a64",
+                                linestyle="--", linewidth=1.2, zorder=5)
+        scene.add_patch(a["camera"])
+        a["clock"] = scene.text(0.01, 0.95, "", transform=scene.transAxes, va="top",
+                                fontsize=8)
+        self.timeline = {}
+        names = list(DEFAULT_AVARS)
+        grid_t = np.linspace(self.start, self.end, SAMPLES)
+        self.grid_t = grid_t
+        for k, name in enumerate(names):
+            row, col = 1 + k // 2, k % 2
+            ax = plot.style_axes(fig.add_subplot(grid[row, col]))
+            ax.set_ylabel(AVAR_LABELS[name], fontsize=7)
+            times, values, _ = self.keys[name]
+            ax.plot(times, values, "o", color=COLORS["key"], markersize=4, zorder=5)
+            line = ax.plot([], [], color=COLORS["curve"], linewidth=1.3)[0]
+            cursor = ax.axvline(self.t, color=COLORS["cursor"], linewidth=1.0)
+            dot = ax.plot([], [], "o", color=COLORS["segment"], markersize=5, zorder=6)[0]
+            ax.set_xlim(*plot.padded_limits(self.start, self.end, 0.02))
+            if row < 3:
+                ax.tick_params(labelbottom=False)
+            else:
+                ax.set_xlabel("time t (s)", fontsize=7)
+            self.timeline[name] = {"axes": ax, "curve": line, "cursor": cursor, "dot": dot}
+            a[f"{name}_curve"], a[f"{name}_cursor"], a[f"{name}_dot"] = line, cursor, dot
+        moving = [*self.parts.values(), a["camera"], a["clock"]]
+        for entry in self.timeline.values():
+            moving += [entry["curve"], entry["cursor"], entry["dot"]]
+        self._draw_curves()
+        return moving
+
+    def _draw_curves(self) -> bool:
+        changed = False
+        for name, entry in self.timeline.items():
+            y = self.curves[name](self.grid_t)
+            entry["curve"].set_data(self.grid_t, y)
+            changed |= plot.fit_limits(entry["axes"], y=np.append(y, self.keys[name][1]),
+                                       margin=0.18)
+        return changed
+
+    def _build_controls(self) -> list:
+        step = 1.0 / self.fps
+        time = _float_slider("time t (s)", self.t, self.start, self.end, step, width="420px")
+        frames = int(round((self.end - self.start) * self.fps))
+        play = widgets.Play(value=int(round((self.t - self.start) * self.fps)), min=0,
+                            max=frames, step=1, interval=int(1000 / self.fps),
+                            description="play")
+        method = _dropdown("interpolate", [("as keyed", "keyed"), ("all linear", "linear"),
+                                           ("all Catmull-Rom", "catmull-rom")],
+                           self.interpolation, width="260px")
+        method.style = {"description_width": "75px"}
+        self._control("t", time, self._on_time)
+        self._control("play", play, self._on_play)
+        self._control("interpolation", method, self._on_interpolation)
+        return [widgets.HBox([play, time, method]), self.readout]
+
+    # -- callbacks --------------------------------------------------------------------------
+    @guarded
+    def _on_time(self, change) -> None:
+        if self._quiet:
+            return
+        self.t = float(change["new"])
+        self.update()
+
+    @guarded
+    def _on_play(self, change) -> None:
+        if self._quiet:
+            return
+        self.controls["t"].value = self.start + int(change["new"]) / self.fps
+
+    @guarded
+    def _on_interpolation(self, change) -> None:
+        if self._quiet:
+            return
+        self.interpolation = str(change["new"])
+        self.curves = self._make_curves()
+        full = self._draw_curves()
+        self.update(full=full)
+
+    # -- drawing ----------------------------------------------------------------------------
+    def car_transform(self, state: dict):
+        """Car frame -> scene: squash (length / s, height * s), rotate, translate to (x, y)."""
+        from matplotlib.transforms import Affine2D
+
+        squash = max(state["squash"], 1e-3)
+        return (Affine2D().scale(1.0 / squash, squash).rotate_deg(state["angle"])
+                .translate(state["x"], state["y"]))
+
+    def update(self, full: bool = False) -> None:
+        """Place the car, its light and the camera frame at time t; move the cursors."""
+        t, a = self.t, self.artists
+        state = self.snapshot(t)
+        scene = self.timeline["x"]["axes"]  # any: for transData of the scene use parts' axes
+        transform = self.car_transform(state) + self.parts["body"].axes.transData
+        for patch in self.parts.values():
+            patch.set_transform(transform)
+        light = min(max(state["light"], 0.0), 1.0)
+        self.parts["cone"].set_alpha(0.65 * light)
+        self.parts["lamp"].set_facecolor((1.0, 0.96 - 0.3 * (1 - light), 0.6 * light + 0.2))
+        a["camera"].set_x(state["camera"] - 3.0)
+        a["camera"].set_y(-0.2)
+        a["clock"].set_text(f"t = {t:.2f} s")
+        for name, entry in self.timeline.items():
+            entry["cursor"].set_xdata([t, t])
+            entry["dot"].set_data([t], [state[name]])
+        del scene
+        self.readout.value = self._state_html(t, state)
+        self._draw(full)
+
+    def _state_html(self, t: float, state: dict) -> str:
+        units = {"x": " m", "y": " m", "angle": "&deg;", "squash": "", "light": "",
+                 "camera": " m"}
+        cells = "".join(
+            f"<td style='padding:0 8px'><b>{html.escape(name)}</b> = {_num(value, 2)}"
+            f"{units[name]}</td>" for name, value in state.items()
+        )
+        return ("<div style='font-family:monospace;font-size:12px'>state at t = "
+                f"{_num(t, 2)} s: <table style='display:inline-table'><tr>{cells}</tr></table>"
+                "</div>")
+
+
+def avars_explorer(t: float = 1.5, interpolation: str = "keyed",
+                   avars: dict | None = None) -> AvarsExplorer:
+    """A small scene whose avars (position, orientation, shape, light, camera) are key-framed
+    and shown on a timeline; a time slider scrubs and the scene moves."""
+    return AvarsExplorer(avars, t, interpolation)

@@ -51,6 +51,10 @@ CHROMIUM_ARGS = [
     "--no-first-run",
     "--disable-quic",
 ]
+LAB_SETTINGS = {
+    "@jupyterlab/docmanager-extension/plugin": {"autosave": False},
+    "@jupyterlab/apputils-extension/notification": {"fetchNews": "false"},
+}
 SERVER_START_TIMEOUT = 90.0  # seconds: a cold JupyterLab on a busy 2-core machine is slow
 RUN_ALL_TIMEOUT = 120.0
 
@@ -150,10 +154,12 @@ def server_env(home: Path) -> dict:
         folder = home / name.lower()
         folder.mkdir(parents=True, exist_ok=True)
         env[name] = str(folder)
-    # JupyterLab's own settings: no "get notified about Jupyter news?" prompt over the page.
-    settings = home / "lab-settings" / "@jupyterlab" / "apputils-extension"
-    settings.mkdir(parents=True, exist_ok=True)
-    (settings / "notification.jupyterlab-settings").write_text('{"fetchNews": "false"}')
+    # JupyterLab's own settings: never save the lesson notebooks (their stored outputs are the
+    # repository's), no "get notified about Jupyter news?" prompt over the page.
+    for plugin, setting in LAB_SETTINGS.items():
+        path = home / "lab-settings" / f"{plugin}.jupyterlab-settings"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(setting))
     env["JUPYTERLAB_SETTINGS_DIR"] = str(home / "lab-settings")
     env["PYTHONUNBUFFERED"] = "1"
     return env
@@ -303,16 +309,26 @@ def notebook_state(page) -> dict:
 
 
 def run_all_cells(page, timeout: float = RUN_ALL_TIMEOUT) -> dict:
-    """Run > Run All Cells, as a student would; wait for an idle kernel and every cell counted."""
+    """Run > Run All Cells, as a student would; wait for an idle kernel and every cell counted.
+
+    A cell that raises stops the run: that fails at once, with the errors on the page.
+    """
     page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
     page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
     deadline = time.monotonic() + timeout
+    idle_since = None
     page.wait_for_timeout(500)
     while time.monotonic() < deadline:
         state = notebook_state(page)
         if state["kernel"] == "idle" and all(count for count in state["counts"]):
             page.wait_for_timeout(500)  # let the last outputs and widget views render
             return state
+        if state["kernel"] != "idle":
+            idle_since = None
+        elif idle_since is None:
+            idle_since = time.monotonic()
+        elif time.monotonic() - idle_since > 3.0 and (errors := errors_on_page(page)):
+            raise AssertionError(f"Run All Cells stopped: {state}; errors: {errors}")
         page.wait_for_timeout(250)
     raise AssertionError(f"Run All Cells did not finish in {timeout:.0f} s: {notebook_state(page)}")
 
