@@ -24,7 +24,7 @@ JUNIT_XML ?= build/test-results.xml
 SYSTEM_PACKAGES ?= libegl1 libgl1-mesa-dri
 ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root,)
 NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
-LINTED := kfanim tests benchmarks notebooks $(wildcard docs/*.py)
+LINTED := kfanim tests benchmarks $(wildcard notebooks docs/*.py)
 
 # The tools of the environment come first (jupyter, the kernel's python, ruff).
 export PATH := $(abspath $(BIN)):$(PATH)
@@ -32,15 +32,15 @@ export PATH := $(abspath $(BIN)):$(PATH)
 .PHONY: lab test lint notebooks images bench app system clean
 
 lab: $(STAMP)
-	@echo "JupyterLab opens on the lessons; the URL to open (with its token) is printed below."
-	@echo "Lesson map: http://$(IP):$(PORT)/lab/tree/notebooks/00_index.ipynb"
+	@echo "Starting JupyterLab on the lessons: open the URL with the token that it prints below"
+	@echo "(http://$(IP):$(PORT)/lab/tree/notebooks/00_index.ipynb?token=...). Ctrl-C stops it."
 	$(BIN)/python -m jupyterlab --ip=$(IP) --port=$(PORT) --ServerApp.root_dir=$(CURDIR) \
 		--LabApp.default_url=/lab/tree/notebooks/00_index.ipynb $(ROOT_FLAG) $(LAB_ARGS)
 
 test: lint
 	@mkdir -p $(dir $(JUNIT_XML))
 	$(BIN)/python -m pytest -n $(PYTEST_WORKERS) --dist loadfile --junitxml=$(JUNIT_XML) \
-		tests notebooks --nbval --nbval-current-env --nbval-sanitize-with tests/sanitize.cfg \
+		tests $(wildcard notebooks) --nbval --nbval-current-env --nbval-sanitize-with tests/sanitize.cfg \
 		$(PYTEST_ARGS)
 
 lint: $(STAMP)
@@ -50,7 +50,7 @@ lint: $(STAMP)
 # Stored notebook outputs use the static 3D picture, as the notebook tests do.
 notebooks: export KFANIM_3D_BACKEND = image
 notebooks: $(STAMP)
-	$(BIN)/jupyter nbconvert --to notebook --execute --inplace $(NOTEBOOKS)
+	$(if $(NOTEBOOKS),$(BIN)/jupyter nbconvert --to notebook --execute --inplace $(NOTEBOOKS))
 	$(MAKE) images
 
 images: $(STAMP)

@@ -79,7 +79,7 @@ VECTOR_INTERPOLATIONS = (
 ORIENTATION_INTERPOLATIONS = ("matrix-lerp", "matrix-lerp-reortho", "euler-lerp", "slerp")
 KINDS = ("vector", "orientation")
 POSE_TRACKS = ("position", "orientation", "scale")
-ROTATION_ORDERS = tuple(a + b + c for a in "xyz" for b in "xyz" for c in "xyz" if a != b and b != c)
+ROTATION_ORDERS = rotations.AXIS_ORDERS  # the 6 Tait-Bryan orders, then the 6 proper Euler
 CONVENTIONS = ("fixed", "euler")
 REORTHONORMALIZE_METHODS = ("cross", "svd")
 
@@ -160,12 +160,11 @@ def _describe(x) -> str:
 
 def _as_array(value, where: _Where, field: str) -> np.ndarray:
     try:
-        array = as_float_array(field, value)
+        return as_float_array(field, value)
     except ValueError:
-        raise where.error(field, f"must be numbers; got {_describe(value)}") from None
-    if array.dtype != float:
-        raise where.error(field, f"must be real numbers; got dtype {array.dtype}")
-    return array
+        raise where.error(
+            field, f"must be real numbers in a regular array; got {_describe(value)}"
+        ) from None
 
 
 def _first_nonfinite(array: np.ndarray) -> tuple[int, ...] | None:
@@ -204,7 +203,8 @@ def _check_interpolation(interpolation, kind: str, where: _Where) -> str:
         names = ", ".join(repr(a) for a in allowed)
         raise where.error(
             "interpolation",
-            f"= {interpolation!r} is not known for a {kind} track; use one of {names}",
+            f"= {interpolation!r} is not known for {'an' if kind == 'orientation' else 'a'} "
+            f"{kind} track; use one of {names}",
         )
     return interpolation
 
@@ -225,13 +225,15 @@ def _check_key_times(times, where: _Where) -> np.ndarray:
             f"= {_num(t[i])} is negative; key times are seconds from the start (>= 0)",
         )
     steps = np.diff(t)
-    if (steps <= 0).any():
-        i = int(np.argmax(steps <= 0)) + 1
-        raise where.error(
-            f"times[{i}]",
-            f"= {_num(t[i])} is not > {where.field(f'times[{i - 1}]')} = {_num(t[i - 1])}; "
-            "key times must be strictly increasing",
-        )
+    if (steps < KEY_TIME_TOLERANCE).any():
+        i = int(np.argmax(steps < KEY_TIME_TOLERANCE)) + 1
+        before = f"{where.field(f'times[{i - 1}]')} = {_num(t[i - 1])}"
+        if steps[i - 1] <= 0:
+            problem = f"is not > {before}; key times must be strictly increasing"
+        else:
+            problem = f"is less than {KEY_TIME_TOLERANCE:g} s after {before}; keys that close "
+            problem += "are one key"
+        raise where.error(f"times[{i}]", f"= {_num(t[i])} {problem}")
     return t
 
 
@@ -502,7 +504,7 @@ class Track:
 
     @property
     def kind(self) -> str:
-        """ "vector" or "orientation"."""
+        """Either "vector" or "orientation"."""
         return self._kind
 
     @property
@@ -814,23 +816,30 @@ class Samples(NamedTuple):
     avars: dict[str, np.ndarray]
 
 
+_POSE_SIZES = {
+    "position": ((3,), "3 numbers per key (x, y, z)"),
+    "scale": ((1, 3), "1 (uniform) or 3 (per object axis) numbers per key"),
+}
+
+
 def _check_pose_track(track: Track, where: _Where) -> None:
     """The pose tracks: position (vector of 3), orientation (orientation), scale (1 or 3)."""
-    if track.name == "position" and (track.kind != "vector" or track.dimension != 3):
-        raise where.error(
-            "values[0]" if track.kind == "vector" else "kind",
-            f"the 'position' track must be a vector track of 3 numbers per key (x, y, z); got "
-            f"a {track.kind} track of {track.dimension}",
-        )
     if track.name == "orientation" and track.kind != "orientation":
         raise where.error(
-            "kind", "the 'orientation' track must have kind 'orientation'; got 'vector'"
+            "kind", "= 'vector' is not allowed for the 'orientation' track; use 'orientation'"
         )
-    if track.name == "scale" and (track.kind != "vector" or track.dimension not in (1, 3)):
+    if track.name not in _POSE_SIZES:
+        return
+    sizes, needed = _POSE_SIZES[track.name]
+    if track.kind != "vector":
         raise where.error(
-            "values[0]" if track.kind == "vector" else "kind",
-            f"the 'scale' track must be a vector track of 1 (uniform) or 3 (per axis) numbers "
-            f"per key; got a {track.kind} track of {track.dimension}",
+            "kind",
+            f"= {track.kind!r} is not allowed for the {track.name!r} track; it is a vector track "
+            f"of {needed}",
+        )
+    if track.dimension not in sizes:
+        raise where.error(
+            "values[0]", f"has {track.dimension} numbers; the {track.name!r} track needs {needed}"
         )
 
 
@@ -1074,23 +1083,21 @@ def _object_pairs(pairs) -> _JSONObject:
 
 
 def _check_object(value, where: _Where, field: str | None, allowed, required) -> Mapping:
+    """An object with the ``required`` fields, no others than ``allowed``, none twice."""
+    top = field is None and not where.prefix  # the file itself
     if not isinstance(value, Mapping):
-        what = "the file must hold a JSON object {...}" if field is None else "must be an object"
+        what = "the file must hold a JSON object {...}" if top else "must be an object"
         raise where.error(field, f"{what}; got {_describe(value)}")
     for key in getattr(value, "duplicate_keys", ()):
         raise where.error(field, f"has the field {key!r} twice")
     for key in required:
         if key not in value:
-            raise where.error(
-                field,
-                f"is missing the field {key!r} (required: {', '.join(required)})"
-                if field
-                else f"the field {key!r} is missing (required: {', '.join(required)})",
-            )
+            problem = f"the field {key!r} is missing" if top else f"is missing the field {key!r}"
+            raise where.error(field, f"{problem} (required: {', '.join(required)})")
     for key in value:
         if key not in allowed:
-            text = f"has an unknown field {key!r}; allowed fields: {', '.join(allowed)}"
-            raise where.error(field, text if field else f"the file {text}")
+            problem = f"has an unknown field {key!r}; allowed fields: {', '.join(allowed)}"
+            raise where.error(field, f"the file {problem}" if top else problem)
     return value
 
 
@@ -1300,7 +1307,8 @@ def load_animation(path: str | os.PathLike, max_bytes: int = DEFAULT_MAX_BYTES) 
 
 
 def _dumps(data: dict) -> str:
-    """The file's text: one field per line, one key value per line (floats exact: repr)."""
+    """The file's text: one field per line, one key value per line (floats exact: repr);
+    the values of a scalar track on one line."""
 
     def leaf(value) -> str:
         return json.dumps(value, allow_nan=False, ensure_ascii=False)
@@ -1308,8 +1316,11 @@ def _dumps(data: dict) -> str:
     def track_text(track: dict) -> str:
         lines = [f'      "{key}": {leaf(track[key])}' for key in _TRACK_FIELDS[:-1]]
         values = track["values"]
-        body = ",\n".join(f"        {leaf(v)}" for v in values)
-        lines.append(f'      "values": [\n{body}\n      ]' if values else '      "values": []')
+        if values and isinstance(values[0], list):
+            body = ",\n".join(f"        {leaf(v)}" for v in values)
+            lines.append(f'      "values": [\n{body}\n      ]')
+        else:  # one number per key: one line, like the times
+            lines.append(f'      "values": {leaf(values)}')
         return "    {\n" + ",\n".join(lines) + "\n    }"
 
     head = [f'  "{key}": {leaf(data[key])}' for key in _TOP_FIELDS[:-1]]

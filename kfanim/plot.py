@@ -13,6 +13,7 @@ comes from :mod:`kfanim.curves`; the helpers here only place it on the screen.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Iterable, Sequence
 from contextlib import contextmanager
 
@@ -29,6 +30,7 @@ __all__ = [
     "new_figure",
     "Blitter",
     "is_widget_canvas",
+    "has_frontend",
     "COLORS",
     "BASIS_COLORS",
     "LEVEL_COLORS",
@@ -137,12 +139,24 @@ def new_figure(figsize: tuple[float, float] = (7.0, 4.5), **kwargs) -> Figure:
         FigureCanvasAgg(fig)
         return fig
     canvas = Canvas(fig)
-    FigureManager(canvas, 0)
+    with warnings.catch_warnings():  # ipympl's Toolbar passes traitlets an argument it warns on
+        warnings.simplefilter("ignore", DeprecationWarning)
+        FigureManager(canvas, 0)
     canvas.toolbar_visible = False
     canvas.header_visible = False
     canvas.footer_visible = False
     canvas.resizable = False
     canvas.capture_scroll = False
+    # ipympl keeps a second, full PNG of every frame for embedding until a front-end says it
+    # is there; the explorers embed their own picture (Explorer._repr_mimebundle_), so skip it
+    canvas.syncing_data_url = False
+    canvas.kfanim_frontend = False
+
+    def _on_message(widget, content, buffers):
+        if isinstance(content, dict) and content.get("type") == "initialized":
+            canvas.kfanim_frontend = True  # a live view exists: send it every frame
+
+    canvas.on_msg(_on_message)
     return fig
 
 
@@ -160,6 +174,15 @@ def is_widget_canvas(fig: Figure) -> bool:
     except ImportError:  # pragma: no cover
         return False
     return isinstance(fig.canvas, ipywidgets.DOMWidget)
+
+
+def has_frontend(fig: Figure) -> bool:
+    """False for an ipympl canvas that no browser view has shown yet (tests, nbconvert).
+
+    Such a canvas still renders with Agg, but encoding and sending each frame as PNG would
+    go nowhere; a view that appears later asks for a full frame anyway.
+    """
+    return getattr(fig.canvas, "kfanim_frontend", True)
 
 
 class Blitter:
@@ -213,17 +236,21 @@ class Blitter:
     def full_redraw(self) -> None:
         """Redraw everything (and cache a new background)."""
         self._background = None
-        self.figure.canvas.draw()
+        if has_frontend(self.figure):
+            self.figure.canvas.draw()
+        else:  # render only; the draw_event still caches the background
+            FigureCanvasAgg.draw(self.figure.canvas)
 
     def update(self) -> None:
         """Show the current state of the moving artists with as little drawing as possible."""
         canvas = self.figure.canvas
         if self._background is None:
-            canvas.draw()  # the draw_event caches the background and draws the artists
+            self.full_redraw()  # the draw_event caches the background and draws the artists
             return
         canvas.restore_region(self._background)
         self._draw_artists()
-        canvas.blit(self.figure.bbox)
+        if has_frontend(self.figure):
+            canvas.blit(self.figure.bbox)
         self.blits += 1
 
 

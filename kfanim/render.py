@@ -20,7 +20,7 @@ import numpy as np
 
 from ._validate import check_choice
 
-__all__ = ["FORMATS", "motion_bounds", "camera_for", "render_animation"]
+__all__ = ["FORMATS", "motion_points", "motion_bounds", "camera_for", "render_animation"]
 
 #: File suffixes the renderer writes, and what each holds.
 FORMATS = {".gif": "animated GIF", ".mp4": "MP4 video (H.264)"}
@@ -29,33 +29,61 @@ FORMATS = {".gif": "animated GIF", ".mp4": "MP4 video (H.264)"}
 VIEW_DIRECTION = (1.0, 0.75, 1.5)
 
 
-def motion_bounds(animation, mesh, times: np.ndarray) -> np.ndarray:
-    """Bounds ``(xmin, xmax, ymin, ymax, zmin, zmax)`` of the posed mesh over all ``times``.
+def motion_points(animation, mesh, times: np.ndarray) -> np.ndarray:
+    """The 8 corners of the mesh's bounding box posed at every time: shape (F * 8, 3).
 
-    The 8 corners of the mesh's bounding box are moved by every pose ``x -> A x + t`` (A the
-    upper-left 3x3 of ``animation.pose(times)``); their extent contains every posed vertex.
+    Each pose is ``x -> A x + t`` (A the upper-left 3x3 of ``animation.pose(times)``); every
+    posed vertex lies in the convex hull of its frame's 8 posed corners.
     """
     low, high = np.asarray(mesh.bounds, dtype=float).reshape(2, 3)
     corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
                         for z in (low[2], high[2])])  # fmt: skip
     poses = np.asarray(animation.pose(np.atleast_1d(np.asarray(times, dtype=float))))
     points = np.einsum("fij,cj->fci", poses[:, :3, :3], corners) + poses[:, None, :3, 3]
-    points = points.reshape(-1, 3)
+    return points.reshape(-1, 3)
+
+
+def motion_bounds(animation, mesh, times: np.ndarray) -> np.ndarray:
+    """Bounds ``(xmin, xmax, ymin, ymax, zmin, zmax)`` of the posed mesh over all ``times``."""
+    points = motion_points(animation, mesh, times)
     return np.column_stack([points.min(axis=0), points.max(axis=0)]).ravel()
 
 
-def camera_for(bounds, direction=VIEW_DIRECTION, view_angle: float = 30.0, margin: float = 1.08):
-    """Camera ``(position, focus)`` that sees the whole box ``bounds`` along ``direction``.
+def camera_for(
+    points,
+    direction=VIEW_DIRECTION,
+    view_angle: float = 30.0,
+    aspect: float = 4.0 / 3.0,
+    margin: float = 1.1,
+    up=(0.0, 1.0, 0.0),
+):
+    """Camera ``(position, focus)`` looking along ``-direction`` that sees all ``points``.
 
-    The box's bounding sphere (centre c, radius r) fits a view cone of ``view_angle`` degrees
-    when the camera stands ``r / sin(angle / 2)`` from c.
+    ``points`` (k, 3), or bounds ``(xmin, xmax, ..., zmax)`` for the 8 corners of a box. The
+    focus is the centre c of their box. Each point p, in camera axes (right r, up u, towards the
+    camera d), must fit the view cone: ``|(p - c).u| <= tan(angle / 2) (D - (p - c).d)`` and
+    the same for r with the picture's ``aspect``; D is the smallest such distance, times
+    ``margin``.
     """
-    low, high = np.asarray(bounds, dtype=float).reshape(3, 2).T
-    focus = (low + high) / 2.0
-    radius = max(float(np.linalg.norm(high - low)) / 2.0, 1e-6)
-    unit = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
-    distance = margin * radius / np.sin(np.radians(view_angle) / 2.0)
-    return focus + distance * unit, focus
+    points = np.asarray(points, dtype=float)
+    if points.shape == (6,):
+        low, high = points.reshape(3, 2).T
+        points = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
+                           for z in (low[2], high[2])])  # fmt: skip
+    points = points.reshape(-1, 3)
+    focus = (points.min(axis=0) + points.max(axis=0)) / 2.0
+    towards = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
+    right = np.cross(np.asarray(up, dtype=float), towards)
+    right /= np.linalg.norm(right)
+    upward = np.cross(towards, right)
+    corners = points - focus
+    tan_v = np.tan(np.radians(view_angle) / 2.0)
+    tan_h = tan_v * aspect
+    needed = corners @ towards + np.maximum(
+        np.abs(corners @ upward) / tan_v, np.abs(corners @ right) / tan_h
+    )
+    distance = margin * max(float(needed.max()), 1e-6)
+    return focus + distance * towards, focus
 
 
 def _check_fps(fps) -> float:
@@ -97,29 +125,23 @@ def _open_writer(path: Path, suffix: str, fps: float):
 
 
 def _scene(animation, mesh, size, times):
-    """One off-screen plotter with the mesh, its motion path and a caption; camera framed."""
-    import pyvista as pv
+    """One off-screen viewer with the mesh, its motion path and a caption; camera framed."""
+    from .scene import Viewer
 
-    from .scene import COLORS, polydata
-
-    plotter = pv.Plotter(off_screen=True, window_size=size)
-    plotter.set_background("white")
-    plotter.enable_anti_aliasing("fxaa")
-    body = polydata(mesh)
-    plotter.add_mesh(body, color=COLORS["mesh"], smooth_shading=False, specular=0.3)
+    viewer = Viewer(size=size, backend_name="image")
+    viewer.plotter.disable_anti_aliasing()
+    viewer.plotter.enable_anti_aliasing("ssaa")  # a file is rendered once: take the best
+    body = viewer.add_mesh(mesh)
     dense = np.linspace(0.0, max(float(animation.duration), 1e-9), 200)
     path_points = np.asarray(animation.pose(dense))[:, :3, 3]
     if np.ptp(path_points, axis=0).max() > 1e-9:
-        plotter.add_mesh(pv.lines_from_points(path_points), color=COLORS["path"], line_width=2)
-    caption = plotter.add_text("", position=(6, 4), font_size=max(6, size[1] // 40),
-                               color="#333333")  # fmt: skip
-    bounds = motion_bounds(animation, mesh, np.concatenate([times, dense]))
-    position, focus = camera_for(bounds)
-    plotter.camera.position = tuple(position)
-    plotter.camera.focal_point = tuple(focus)
-    plotter.camera.up = (0.0, 1.0, 0.0)
-    plotter.renderer.reset_camera_clipping_range()
-    return plotter, body, caption
+        viewer.add_path(path_points, width=2.0)
+    caption = viewer.plotter.add_text("", position=(6, 4), font_size=max(6, size[1] // 40),
+                                      color="#333333")  # fmt: skip
+    extent = motion_points(animation, mesh, np.concatenate([times, dense]))
+    position, focus = camera_for(extent, aspect=size[0] / size[1])
+    viewer.look_at(position=position, focus=focus, up=(0.0, 1.0, 0.0))
+    return viewer, body, caption
 
 
 def render_animation(
@@ -159,7 +181,7 @@ def render_animation(
         raise ValueError(f"cannot write {path}: the folder {path.parent} does not exist")
     times = animation.frame_times(fps)
     poses = np.asarray(animation.pose(times))
-    plotter, body, caption = _scene(animation, mesh, (width, height), times)
+    viewer, body, caption = _scene(animation, mesh, (width, height), times)
     partial = path.with_name(f".{path.stem}.partial-{os.getpid()}{suffix}")
     points = np.empty((mesh.vertices.shape[0], 3))
     try:
@@ -167,16 +189,17 @@ def render_animation(
         try:
             for k, pose in enumerate(poses):
                 mesh.transformed(pose[:3, :3], pose[:3, 3], out=points)
-                body.points[:] = points
+                viewer.set_points(body, points)
                 caption.SetInput(f"t = {times[k]:5.2f} s   frame {k + 1}/{len(times)}")
-                plotter.render()
-                writer.append_data(plotter.screenshot(return_img=True))
+                viewer.plotter.renderer.reset_camera_clipping_range()
+                viewer.render()
+                writer.append_data(viewer.pixels())
                 if progress is not None:
                     progress(k + 1, len(times))
         finally:
             writer.close()
         os.replace(partial, path)
     finally:
-        plotter.close()
+        viewer.close()
         partial.unlink(missing_ok=True)
     return path

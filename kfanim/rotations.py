@@ -99,7 +99,7 @@ def check_order(order: str) -> str:
     An order with the same axis twice in a row (``"xxy"``) is refused: two successive rotations
     about one axis add up to a single rotation, so only two degrees of freedom remain.
     """
-    if isinstance(order, str) and len(order) == 3 and not set(order) - set("XYZ"):
+    if isinstance(order, str) and order != order.lower() and order.lower() in AXIS_ORDERS:
         raise ValueError(
             f"order must be lowercase letters x, y, z; got {order!r}. For turns about the moving "
             f"axes (scipy's uppercase {order!r}) use euler_angles or kind='euler' with "
@@ -376,7 +376,11 @@ def _sequence_angles(quats: np.ndarray, sequence: str) -> tuple[np.ndarray, ...]
 
 
 def angles_from_matrix(
-    R: ArrayLike, order: str = "xyz", kind: str = "fixed", return_locked: bool = False
+    R: ArrayLike,
+    order: str = "xyz",
+    kind: str = "fixed",
+    return_locked: bool = False,
+    _stacklevel: int = 2,
 ):
     """Angles of ``kind`` (``"fixed"`` or ``"euler"``) in ``order`` that give the rotation ``R``.
 
@@ -387,9 +391,10 @@ def angles_from_matrix(
     orders): the first and last axes line up and only their sum (or difference) is defined. The
     **last angle** ``angles[..., 2]`` **is set to 0** and the first angle absorbs the rest, so the
     matrix is still reproduced (to about twice the distance from the lock, at most ~2e-9).
-    Outside the tolerance the half-angle formulas are accurate to rounding right up to the lock. A ``GimbalLockWarning`` is emitted, unless
-    ``return_locked=True``: then ``(angles, locked)`` is returned with ``locked`` a boolean array
-    of the leading shape, and no warning.
+    Outside the tolerance the half-angle formulas are accurate to rounding right up to the lock.
+    A ``GimbalLockWarning`` is emitted when any matrix is locked, unless ``return_locked=True``:
+    then ``(angles, locked)`` is returned with ``locked`` a boolean array of the leading shape,
+    and no warning (what an explorer should use).
 
     ``R`` must be a rotation (see ``reorthonormalize`` for a matrix that is not).
     """
@@ -418,7 +423,7 @@ def angles_from_matrix(
             f"gimbal lock in {int(locked.sum())} of {locked.size} matrices ({kind} angles, "
             f"order {order!r}): the last angle is set to 0 and the first absorbs the rest",
             GimbalLockWarning,
-            stacklevel=2,
+            stacklevel=_stacklevel,
         )
     return angles
 
@@ -428,7 +433,7 @@ def fixed_angles_from_matrix(R: ArrayLike, order: str = "xyz", return_locked: bo
 
     ``angles_from_matrix(R, order, "fixed")``; see there for ranges and gimbal lock.
     """
-    return angles_from_matrix(R, order, "fixed", return_locked=return_locked)
+    return angles_from_matrix(R, order, "fixed", return_locked, _stacklevel=3)
 
 
 def euler_angles_from_matrix(R: ArrayLike, order: str = "yxz", return_locked: bool = False):
@@ -436,7 +441,7 @@ def euler_angles_from_matrix(R: ArrayLike, order: str = "yxz", return_locked: bo
 
     ``angles_from_matrix(R, order, "euler")``; see there for ranges and gimbal lock.
     """
-    return angles_from_matrix(R, order, "euler", return_locked=return_locked)
+    return angles_from_matrix(R, order, "euler", return_locked, _stacklevel=3)
 
 
 # --------------------------------------------------------------------------------------------
@@ -504,7 +509,10 @@ def _check_translation(t: ArrayLike) -> np.ndarray:
 
 @dataclass(frozen=True)
 class RigidTransform:
-    """``x -> rotation @ x + translation``. ``second @ first`` applies ``first``, then ``second``."""
+    """``x -> rotation @ x + translation``; ``second @ first`` applies ``first``, then ``second``.
+
+    Made by ``rigid(R, t)``; call it on points (N, 3) (``out=`` as in ``apply_rigid``).
+    """
 
     rotation: np.ndarray
     translation: np.ndarray
@@ -572,13 +580,15 @@ def apply_rigid(
     """``x -> R x + t`` for each row of ``points`` (N, 3): ``points @ R.T + t``.
 
     Works for any 3x3 ``R`` (a lerped matrix shears the mesh; that is the point of lesson 06).
-    ``out`` (N, 3) float64, C-contiguous, receives the result without allocating (for 10^6
-    mesh vertices per frame); it may be ``points`` itself. The points are not scanned for NaN
-    (speed); a NaN vertex gives a NaN result. ``R`` of shape (..., 3, 3) with ``t`` (..., 3)
-    transforms ``points`` (..., N, 3) by broadcasting.
+    ``out`` (N, 3), C-contiguous, of the dtype of ``points``, receives the result without
+    allocating (for 10^6 mesh vertices per frame); it may be ``points`` itself. float32 points
+    (as pyvista stores them) stay float32; anything else is computed in float64. The points
+    are not scanned for NaN (speed); a NaN vertex gives a NaN result. ``R`` of shape
+    (..., 3, 3) with ``t`` (..., 3) transforms ``points`` (..., N, 3) by broadcasting.
     """
     R, t = _as_matrices("R", R), _check_translation(t)
-    points = as_float_array("points", points)
+    single = isinstance(points, np.ndarray) and points.dtype == np.float32
+    points = points if single else as_float_array("points", points)
     if points.ndim < 1 or points.shape[-1] != 3:
         raise ValueError(f"points must have shape (N, 3); got shape {points.shape}")
     if R.shape != (3, 3) or t.shape != (3,) or points.ndim != 2:
@@ -589,13 +599,13 @@ def apply_rigid(
         return result
     if out is None:
         out = np.empty_like(points, order="C")
-    elif out.shape != points.shape or out.dtype != np.float64 or not out.flags.c_contiguous:
+    elif out.shape != points.shape or out.dtype != points.dtype or not out.flags.c_contiguous:
         raise ValueError(
-            f"out must be a C-contiguous float64 array of shape {points.shape}; got shape "
-            f"{out.shape}, dtype {out.dtype}"
+            f"out must be a C-contiguous {points.dtype} array of shape {points.shape} (like "
+            f"points); got shape {out.shape}, dtype {out.dtype}"
         )
-    rotation_t = np.ascontiguousarray(R.T)
-    tiled = np.tile(t, _TILE)
+    rotation_t = np.ascontiguousarray(R.T, dtype=points.dtype)
+    tiled = np.tile(t, _TILE).astype(points.dtype)
     for start in range(0, points.shape[0], _CHUNK_ROWS):
         block = out[start : start + _CHUNK_ROWS]
         np.matmul(points[start : start + _CHUNK_ROWS], rotation_t, out=block)
@@ -786,7 +796,9 @@ def quat_from_axis_angle(axis: ArrayLike, angle: ArrayLike) -> np.ndarray:
     angle = _as_angles("angle", angle)
     lengths = np.linalg.norm(axis, axis=-1)
     if (lengths == 0).any():
-        raise ValueError(f"axis{_first_index(lengths == 0)} is the zero vector; it has no direction")
+        raise ValueError(
+            f"axis{_first_index(lengths == 0)} is the zero vector; it has no direction"
+        )
     half = 0.5 * angle
     vector = axis / lengths[..., None] * np.sin(half)[..., None]
     w = np.broadcast_to(np.cos(half), vector.shape[:-1])
@@ -909,18 +921,47 @@ def slerp(q1: ArrayLike, q2: ArrayLike, u: ArrayLike) -> np.ndarray:
     rotation turns by ``2 W``). Below ``W = 1e-9`` it is nlerp (the same to rounding).
     Shapes broadcast: keys (4,) and ``u`` (m,) give (m, 4); keys (n, 4) and ``u`` (n,) pair up.
     """
-    q1, q2 = _unit("q1", q1), _unit("q2", q2)
+    q1, q2 = _as_quaternions("q1", q1), _as_quaternions("q2", q2)
     u = check_parameter("u", u)
-    dot = np.einsum("...i,...i->...", q1, q2)
-    q2 = q2 * np.where(dot < 0, -1.0, 1.0)[..., None]
-    omega = 2.0 * np.arctan2(np.linalg.norm(q1 - q2, axis=-1), np.linalg.norm(q1 + q2, axis=-1))
-    if omega.ndim == 0:  # two keys: the weights are all that depends on u
+    if q1.ndim == 1 and q2.ndim == 1:  # two keys: the weights are all that depends on u
+        q1, q2 = q1 / np.linalg.norm(q1), q2 / np.linalg.norm(q2)
+        q2 = -q2 if q1 @ q2 < 0 else q2
+        omega = 2.0 * np.arctan2(np.linalg.norm(q1 - q2), np.linalg.norm(q1 + q2))
         return _slerp_two_keys(q1, q2, float(omega), u)
+    lead = np.broadcast_shapes(q1.shape[:-1], q2.shape[:-1], u.shape)
+    starts = np.broadcast_to(q1, lead + (4,)).reshape(-1, 4)
+    ends = np.broadcast_to(q2, lead + (4,)).reshape(-1, 4)
+    params = np.broadcast_to(u, lead).reshape(-1)
+    out = np.empty((params.size, 4))
+    for rows in _blocks(params.size):
+        _slerp_pairs(starts[rows], ends[rows], params[rows], out[rows])
+    return out.reshape(lead + (4,))
+
+
+def _slerp_pairs(q1: np.ndarray, q2: np.ndarray, u: np.ndarray, out: np.ndarray) -> None:
+    """Slerp of key pairs (m, 4), each at its own ``u`` (m,), into ``out`` (m, 4)."""
+    a = np.ascontiguousarray(q1.T)  # (4, m): one contiguous row per component
+    b = np.ascontiguousarray(q2.T)
+    a /= np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3])
+    b /= np.sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2] + b[3] * b[3])
+    dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
+    b *= np.where(dot < 0, -1.0, 1.0)  # the shorter arc
+    apart, together = a - b, a + b
+    omega = np.arctan2(
+        np.sqrt(np.einsum("ij,ij->j", apart, apart)),
+        np.sqrt(np.einsum("ij,ij->j", together, together)),
+    )
+    omega *= 2.0
     small = omega < 1e-9
-    sin_omega = np.where(small, 1.0, np.sin(omega))
-    w1 = np.where(small, 1.0 - u, np.sin((1.0 - u) * omega) / sin_omega)
-    w2 = np.where(small, u, np.sin(u * omega) / sin_omega)
-    return w1[..., None] * q1 + w2[..., None] * q2
+    safe = np.where(small, 1.0, omega)
+    scale = 1.0 / _cos_sin(safe)[1]
+    before = _cos_sin((1.0 - u) * safe)[1] * scale
+    after = _cos_sin(u * safe)[1] * scale
+    np.copyto(before, 1.0 - u, where=small)
+    np.copyto(after, u, where=small)
+    a *= before
+    b *= after
+    np.add(a, b, out=out.T)
 
 
 def _slerp_two_keys(q1: np.ndarray, q2: np.ndarray, omega: float, u: np.ndarray) -> np.ndarray:
@@ -973,7 +1014,7 @@ def _path_rotations(rotations: ArrayLike, u: ArrayLike) -> tuple[np.ndarray, np.
     """Rotation matrices (n, 3, 3) of a sampled path (matrices or quaternions) and u (n,)."""
     arr = as_float_array("rotations", rotations)
     if arr.ndim == 2 and arr.shape[-1] == 4:
-        matrices = quat_to_matrix(arr)
+        matrices = quat_to_matrix(_unit("rotations", arr))
     elif arr.ndim == 3 and arr.shape[-2:] == (3, 3):
         matrices = _as_matrices("rotations", arr)
         if not is_rotation(matrices, atol=1e-9).all():

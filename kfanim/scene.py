@@ -57,8 +57,8 @@ COLORS = {
     "yaw": "#8e44ad",  # violet
     "pitch": "#27ae60",  # green
     "roll": "#2e86c1",  # blue
-    "mesh": "#d5dbe3",
-    "ghost": "#9aa5b1",
+    "mesh": "#97abc2",
+    "ghost": "#8d99a6",
     "path": "#e67e22",
 }
 
@@ -161,6 +161,10 @@ class Viewer:
         Sub-views of one plotter (``subplot(index)`` selects one).
     backend_name : "image" or "trame", optional
         Defaults to ``backend()``.
+    quality : int
+        JPEG quality of the image backend's live picture.
+    multi_samples : int
+        Anti-aliasing samples per pixel (0 = off: several times faster in software rendering).
     """
 
     def __init__(
@@ -170,6 +174,7 @@ class Viewer:
         shape: tuple[int, int] = (1, 1),
         backend_name: str | None = None,
         quality: int = 90,
+        multi_samples: int = 4,
     ) -> None:
         self.backend = backend() if backend_name is None else backend_name
         check_choice("backend_name", self.backend, BACKENDS)
@@ -181,6 +186,7 @@ class Viewer:
             off_screen=True, window_size=[width, height], shape=self.shape, border=False
         )
         self.plotter.set_background(background)
+        self.plotter.render_window.SetMultiSamples(int(multi_samples))  # before the first render
         self.renders = 0
         self._actors: dict[int, object] = {}
         self._image: widgets.Image | None = None
@@ -244,7 +250,7 @@ class Viewer:
         """Three nested gimbal rings for Euler angles of ``order`` (see ``GimbalRig``)."""
         return GimbalRig(self, order=order, **options)
 
-    def add_title(self, text: str, font_size: int = 10) -> None:
+    def add_title(self, text: str, font_size: int = 8) -> None:
         """A caption at the top of the current sub-view."""
         self.plotter.add_text(text, position="upper_edge", font_size=font_size, color="#333333")
 
@@ -528,7 +534,7 @@ class GimbalRig:
         self,
         viewer: Viewer,
         order: str = "yxz",
-        radii: Sequence[float] = (0.95, 0.84, 0.73),
+        radii: Sequence[float] = (0.84, 0.73, 0.62),
         tube: float = 0.014,
         colors: Sequence[str] = (COLORS["yaw"], COLORS["pitch"], COLORS["roll"]),
         show_axes: bool = True,

@@ -34,13 +34,14 @@ import pyvista as pv
 from . import plot, scene
 from .keyframes import Animation, KeyframeError, default_animation, loads_animation
 from .mesh import Mesh, default_mesh, load_mesh
-from .render import FORMATS, camera_for, motion_bounds, render_animation
+from .render import camera_for, motion_points, render_animation
 from .widgets._base import Explorer, guarded
 
 __all__ = [
     "Studio",
     "key_times",
     "component_labels",
+    "component_colors",
     "to_display",
     "from_display",
     "ghost_times",
@@ -64,12 +65,19 @@ def component_labels(track) -> list[str]:
     d = track.dimension
     if track.kind == "orientation":
         order = track.options.get("order", "xyz")
-        return [f"about {axis} (deg)" for axis in order]
+        return [f"about {axis}" for axis in order]
     if track.name == "position" and d == 3:
         return ["x", "y", "z"]
     if track.name == "scale":
         return ["s"] if d == 1 else [f"s{axis}" for axis in "xyz"[:d]]
     return [track.name] if d == 1 else [f"{track.name}[{k}]" for k in range(d)]
+
+
+def component_colors(track) -> list[str]:
+    """A colour per component: orientation angles by their axis (x red, y green, z blue)."""
+    if track.kind == "orientation":
+        return [scene.COLORS[axis] for axis in track.options.get("order", "xyz")]
+    return [COMPONENT_COLORS[k % len(COMPONENT_COLORS)] for k in range(track.dimension)]
 
 
 def to_display(track, values) -> np.ndarray:
@@ -242,11 +250,11 @@ class Studio(Explorer):
     def _build_figure(self) -> None:
         with plot.lesson_style():
             fig = plot.new_figure((6.2, 4.9), dpi=80)
-            grid = fig.add_gridspec(2, 1, height_ratios=[1.0, 1.8], hspace=0.42, left=0.17,
-                                    right=0.98, top=0.94, bottom=0.09)  # fmt: skip
+            grid = fig.add_gridspec(2, 1, height_ratios=[1.0, 1.8], hspace=0.45, left=0.17,
+                                    right=0.96, top=0.94, bottom=0.11)  # fmt: skip
             self.timeline_ax = fig.add_subplot(grid[0])
             self.graph_ax = fig.add_subplot(grid[1], sharex=self.timeline_ax)
-            plot.style_axes(self.timeline_ax, title="Timeline: click a key to select, drag to move")
+            plot.style_axes(self.timeline_ax, title="Timeline: click a key to select it, drag it to move it")
             self.timeline_ax.tick_params(labelbottom=True)
             ax = self.timeline_ax
             self.timeline_keys = ax.plot([], [], ls="none", marker="D", ms=6,
@@ -302,7 +310,9 @@ class Studio(Explorer):
     def _frame_camera(self) -> None:
         """Point the camera at the whole motion (all frames and the dense path)."""
         times = np.linspace(0.0, max(self.animation.duration, 1e-9), self.PATH_SAMPLES)
-        position, focus = camera_for(motion_bounds(self.animation, self.mesh, times))
+        extent = motion_points(self.animation, self.mesh, times)
+        width, height = self.viewer.size
+        position, focus = camera_for(extent, aspect=width / height)
         self.viewer.look_at(position=position, focus=focus, up=(0.0, 1.0, 0.0))
 
     # -- state -> widgets and pictures ----------------------------------------------------
@@ -424,11 +434,15 @@ class Studio(Explorer):
         curves = to_display(track, track(times)).reshape(times.size, -1)
         keys = to_display(track, track.values)
         labels = component_labels(track)
+        colors = component_colors(track)
         for k, (line, marks) in enumerate(zip(self.curve_lines, self.key_marks, strict=True)):
             visible = k < track.dimension
             line.set_visible(visible)
             marks.set_visible(visible)
             if visible:
+                line.set_color(colors[k])
+                marks.set_color(colors[k])
+                marks.set_markeredgecolor("white")
                 line.set_data(times, curves[:, k])
                 marks.set_data(track.times, keys[:, k])
                 line.set_label(labels[k])
@@ -439,14 +453,15 @@ class Studio(Explorer):
         if tuple(np.round(ax.get_xlim(), 9)) != tuple(np.round((-pad, duration + pad), 9)):
             ax.set_xlim(-pad, duration + pad)
             changed = True
-        title = f"Graph editor: {track.name} ({track.interpolation}); drag a key"
+        title = f"Graph editor: {track.name}, {track.interpolation}"
         if ax.get_title(loc="left") != title or refit:
             ax.set_title(title, loc="left", fontsize=9)
-            unit = "deg" if track.kind == "orientation" else "value"
+            unit = "angle (deg)" if track.kind == "orientation" else "value"
             ax.set_ylabel(unit, fontsize=8)
             ax.set_xlabel("time (s)", fontsize=8)
             handles = self.curve_lines[: track.dimension]
-            ax.legend(handles, labels, loc="upper right", fontsize=7, ncols=len(labels))
+            ax.legend(handles, labels, loc="lower right", bbox_to_anchor=(1.0, 1.0), fontsize=7,
+                      ncols=len(labels), frameon=False, borderaxespad=0.1, handlelength=1.5)  # fmt: skip
             ax.set_ylim(*plot.padded_limits(*self._range(curves, keys), margin=0.15))
             changed = True
         elif plot.fit_limits(ax, y=np.concatenate([curves.ravel(), keys.ravel()])):

@@ -61,7 +61,7 @@ class Easing:
         return f"Easing({self.name!r}: E(u) = {self.formula})"
 
 
-half_pi = math.pi / 2
+_HALF_PI = math.pi / 2
 
 linear = Easing("linear", lambda u: u * 1.0, lambda u: np.ones_like(u * 1.0), "u")
 # Hermite: E(0) = 0, E(1) = 1, E'(0) = 0, E'(1) = 1  ->  H2 + H3 = 2u^2 - u^3
@@ -81,23 +81,22 @@ ease_in_out = Easing(
 )
 sine_in = Easing(
     "sine-in",
-    lambda u: 1.0 - np.cos(half_pi * u),
-    lambda u: half_pi * np.sin(half_pi * u),
+    lambda u: 1.0 - np.cos(_HALF_PI * u),
+    lambda u: _HALF_PI * np.sin(_HALF_PI * u),
     r"1 - \cos(\pi u / 2)",
 )
 sine_out = Easing(
     "sine-out",
-    lambda u: np.sin(half_pi * u),
-    lambda u: half_pi * np.cos(half_pi * u),
+    lambda u: np.sin(_HALF_PI * u),
+    lambda u: _HALF_PI * np.cos(_HALF_PI * u),
     r"\sin(\pi u / 2)",
 )
 sine_in_out = Easing(
     "sine-in-out",
     lambda u: 0.5 * (1.0 - np.cos(math.pi * u)),
-    lambda u: half_pi * np.sin(math.pi * u),
+    lambda u: _HALF_PI * np.sin(math.pi * u),
     r"(1 - \cos(\pi u)) / 2",
 )
-del half_pi
 
 #: Every easing curve by name.
 EASINGS = {
@@ -151,6 +150,28 @@ def _curve_domain(curve, t0, t1) -> tuple[float, float]:
     return t0, t1
 
 
+# 3-point Gauss-Legendre on [-1, 1]
+_GAUSS_NODES = np.array([-math.sqrt(0.6), 0.0, math.sqrt(0.6)])
+_GAUSS_WEIGHTS = np.array([5.0, 8.0, 5.0]) / 9.0
+
+
+def _table_times(curve, t0: float, t1: float, samples: int) -> np.ndarray:
+    """``samples + 1`` equally spaced times, plus the curve's key times (or B-spline knots)
+    inside (t0, t1): the speed of a piecewise curve may jump there, so no interval of the
+    quadrature straddles one."""
+    times = np.linspace(t0, t1, samples + 1)
+    breaks = getattr(curve, "times", None)
+    if breaks is None:
+        breaks = getattr(curve, "knots", None)
+    if breaks is None:
+        return times
+    breaks = np.asarray(breaks, dtype=float).ravel()
+    inside = breaks[(breaks > t0) & (breaks < t1)]
+    merged = np.unique(np.concatenate([times, inside]))
+    keep = np.concatenate([[True], np.diff(merged) > 1e-12 * (t1 - t0)])
+    return merged[keep]
+
+
 def _as_points(values: np.ndarray, count: int) -> np.ndarray:
     """Curve values as (m, d) points (scalar curves: d = 1)."""
     return np.asarray(values, dtype=float).reshape(count, -1)
@@ -162,12 +183,16 @@ class ArcLength:
     ``curve`` is anything with ``curve(t) -> (m,) or (m, d)`` for an array t (every
     ``kfanim.curves`` curve, a vector ``Track``); ``t0``, ``t1`` default to its ``domain``
     (or key ``times``, or [0, 1]). The table holds ``s`` at ``samples + 1`` equally spaced
-    times: with ``curve.derivative`` by composite Simpson on every interval,
-    ``h/6 (|P'(t_k)| + 4 |P'(t_k + h/2)| + |P'(t_k + h)|)`` (``method = "simpson"``),
-    otherwise by the sum of chord lengths ``|P(t_{k+1}) - P(t_k)|`` (``method = "chords"``).
+    times, plus the curve's key times (or knots) so that no interval straddles a key where the
+    speed may jump. With ``curve.derivative`` every interval [a, b] adds the 3-point
+    Gauss-Legendre rule ``(b - a)/2 * sum_j w_j |P'(m + (b - a)/2 x_j)|`` (m the midpoint,
+    x = (-sqrt(3/5), 0, sqrt(3/5)), w = (5, 8, 5)/9; exact for polynomial speeds of degree 5,
+    like Simpson's rule but never evaluating P' on a key, where it jumps) (``method =
+    "gauss"``); otherwise the sum of chord lengths ``|P(t_{k+1}) - P(t_k)|`` (``method =
+    "chords"``).
 
     ``time_at(s)`` inverts the table by linear interpolation, then takes ``refine`` Newton
-    steps ``t <- t - (s(t) - s) / |P'(t)|`` (Simpson method only).
+    steps ``t <- t - (s(t) - s) / |P'(t)|`` (Gauss method only).
     """
 
     def __init__(
@@ -186,14 +211,10 @@ class ArcLength:
         self.t0, self.t1 = _curve_domain(curve, t0, t1)
         self.samples = int(samples)
         self.refine = int(refine)
-        self.method = "simpson" if callable(getattr(curve, "derivative", None)) else "chords"
-        self.times = np.linspace(self.t0, self.t1, self.samples + 1)
-        self.step = (self.t1 - self.t0) / self.samples
-        if self.method == "simpson":
-            middles = self.times[:-1] + 0.5 * self.step
-            speeds = self.speed(np.concatenate([self.times, middles]))
-            ends, mids = speeds[: self.times.size], speeds[self.times.size :]
-            pieces = self.step / 6.0 * (ends[:-1] + 4.0 * mids + ends[1:])
+        self.method = "gauss" if callable(getattr(curve, "derivative", None)) else "chords"
+        self.times = _table_times(curve, self.t0, self.t1, self.samples)
+        if self.method == "gauss":
+            pieces = self._integral(self.times[:-1], self.times[1:])
         else:
             points = self._points(self.times)
             pieces = np.linalg.norm(np.diff(points, axis=0), axis=1)
@@ -216,6 +237,13 @@ class ArcLength:
         velocity = _as_points(self.curve.derivative(flat), flat.size)
         return np.linalg.norm(velocity, axis=1).reshape(t.shape)
 
+    def _integral(self, start: np.ndarray, end: np.ndarray) -> np.ndarray:
+        """``integral_start^end |P'|`` by 3-point Gauss-Legendre (exact for degree 5)."""
+        middle, half = 0.5 * (start + end), 0.5 * (end - start)
+        nodes = middle[None, :] + half[None, :] * _GAUSS_NODES[:, None]
+        speeds = self.speed(nodes.ravel()).reshape(nodes.shape)
+        return half * (_GAUSS_WEIGHTS @ speeds)
+
     def _times_checked(self, t: ArrayLike) -> np.ndarray:
         return check_parameter("t", t, self.t0, self.t1)
 
@@ -223,12 +251,10 @@ class ArcLength:
         """``s(t)`` for t in [t0, t1]: the table, plus the piece from the table time below t."""
         t = self._times_checked(t)
         flat = np.atleast_1d(t)
-        index = np.clip(np.searchsorted(self.times, flat, "right") - 1, 0, self.samples - 1)
+        index = np.clip(np.searchsorted(self.times, flat, "right") - 1, 0, self.times.size - 2)
         start = self.times[index]
-        if self.method == "simpson":
-            h = flat - start
-            f = self.speed(np.concatenate([start, start + 0.5 * h, flat])).reshape(3, -1)
-            piece = h / 6.0 * (f[0] + 4.0 * f[1] + f[2])
+        if self.method == "gauss":
+            piece = self._integral(start, flat)
         else:
             both = self._points(np.concatenate([start, flat]))
             piece = np.linalg.norm(both[flat.size :] - both[: flat.size], axis=1)
@@ -237,11 +263,19 @@ class ArcLength:
 
     def time_at(self, s: ArrayLike) -> np.ndarray:
         """The time ``t`` with ``s(t) = s``, for s in [0, length] (scalar or array)."""
-        s = check_parameter("s", s, 0.0, self.length)
-        flat = np.atleast_1d(s).astype(float)
+        s = check_finite("s", as_float_array("s", s))
+        if s.ndim > 1:
+            raise ValueError(f"s must be a scalar or one-dimensional; got shape {s.shape}")
+        slack = 1e-9 * self.length  # rounding in the caller's s
+        outside = (s < -slack) | (s > self.length + slack)
+        if outside.any():
+            bad = float(s[outside].flat[0]) if s.ndim else float(s)
+            raise ValueError(f"s must lie in [0, length = {self.length:.6g}]; got s = {bad!r}")
+        flat = np.clip(np.atleast_1d(s), 0.0, self.length)
         t = np.interp(flat, self.lengths, self.times)
-        if self.method == "simpson" and self.refine:
-            index = np.clip(np.searchsorted(self.lengths, flat, "right") - 1, 0, self.samples - 1)
+        if self.method == "gauss" and self.refine:
+            last = self.times.size - 2
+            index = np.clip(np.searchsorted(self.lengths, flat, "right") - 1, 0, last)
             low, high = self.times[index], self.times[index + 1]
             for _ in range(self.refine):
                 error = self.length_at(t) - flat

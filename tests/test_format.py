@@ -98,6 +98,16 @@ def test_save_then_load_is_exact_and_the_text_is_stable(tmp_path):
     assert first.endswith("}\n") and "\n        [0.0, 0.0, 0.0],\n" in first
 
 
+def test_the_documented_example_is_what_save_animation_writes(tmp_path):
+    document = Path(__file__).parents[1] / "docs" / "animation-format.md"
+    text = document.read_text(encoding="utf-8")
+    example = text.split("```json\n", 1)[1].split("```", 1)[0]
+    animation = loads_animation(example, "hop.json")
+    save_animation(animation, tmp_path / "hop.json")
+    assert (tmp_path / "hop.json").read_text(encoding="utf-8") == example
+    assert list(animation.tracks) == ["position", "orientation", "scale", "flaps"]
+
+
 names = st.text(alphabet="abcdefghijklmnopqrstuvwxyz_-ä", min_size=1, max_size=8)
 finite = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False, allow_subnormal=True)
 tiny = st.sampled_from([5e-324, -2.2250738585072014e-308, 0.1, 1 / 3, -0.0, 1e-300, 2.0**-60])
@@ -105,35 +115,41 @@ tiny = st.sampled_from([5e-324, -2.2250738585072014e-308, 0.1, 1 / 3, -0.0, 1e-3
 
 @st.composite
 def tracks(draw, name):
-    times = sorted(draw(st.lists(st.floats(0.0, 1e4), min_size=1, max_size=7, unique=True)))
-    kind = "orientation" if name == "orientation" else draw(st.sampled_from(["vector"] * 3 + [
-        "orientation"]))  # fmt: skip
+    start = draw(st.floats(0.0, 1e3) | tiny.map(abs))
+    gaps = draw(st.lists(st.floats(1e-6, 100.0), max_size=6))
+    times = np.cumsum([start, *gaps]).tolist()
+    kind = draw(st.sampled_from(["vector"] * 3 + ["orientation"]))
+    if name in keyframes.POSE_TRACKS:
+        kind = "orientation" if name == "orientation" else "vector"
     d = 3 if kind == "orientation" or name == "position" else draw(st.integers(1, 4))
     if name == "scale":
         d = draw(st.sampled_from([1, 3]))
     n = len(times)
-    values = draw(st.lists(st.lists(finite | tiny, min_size=d, max_size=d), min_size=n,
-                           max_size=n))  # fmt: skip
+    values = draw(st.lists(st.lists(finite | tiny, min_size=d, max_size=d), min_size=n, max_size=n))
     interpolation = draw(st.sampled_from(Track.INTERPOLATIONS[kind]))
     if n == 1 and interpolation in ("bezier", "bspline"):
         interpolation = "linear" if kind == "vector" else interpolation
     options = {}
     if kind == "orientation":
-        options = {"order": draw(st.sampled_from(keyframes.ROTATION_ORDERS)),
-                   "convention": draw(st.sampled_from(["fixed", "euler"]))}  # fmt: skip
+        options = {
+            "order": draw(st.sampled_from(keyframes.ROTATION_ORDERS)),
+            "convention": draw(st.sampled_from(["fixed", "euler"])),
+        }
     elif interpolation == "kochanek-bartels":
         options = {"tension": draw(finite), "continuity": draw(tiny), "bias": 0.25}
     elif interpolation == "hermite" and draw(st.booleans()):
-        options = {"tangents": draw(st.lists(st.lists(finite, min_size=d, max_size=d),
-                                             min_size=n, max_size=n))}  # fmt: skip
+        options = {
+            "tangents": draw(
+                st.lists(st.lists(finite, min_size=d, max_size=d), min_size=n, max_size=n)
+            )
+        }
     values = np.array(values, dtype=float)
     return Track(name, times, values if d > 1 else values[:, 0], interpolation, kind, options)
 
 
 @st.composite
 def animations(draw):
-    chosen = draw(st.lists(names | st.sampled_from(keyframes.POSE_TRACKS), max_size=5,
-                           unique=True))  # fmt: skip
+    chosen = draw(st.lists(names | st.sampled_from(keyframes.POSE_TRACKS), max_size=5, unique=True))
     built = [draw(tracks(name)) for name in chosen]
     fps = draw(st.floats(1e-3, 1e4) | st.sampled_from([24, 30.0, 29.97, 60]))
     return Animation(built, fps=fps, name=draw(st.text(max_size=12)))
@@ -141,7 +157,7 @@ def animations(draw):
 
 @given(animation=animations())
 def test_hypothesis_round_trip_is_bit_exact(tmp_path_factory, animation):
-    path = tmp_path_factory.mktemp("roundtrip", numbered=False) / "a.json"
+    path = tmp_path_factory.mktemp("roundtrip") / "a.json"
     save_animation(animation, path)
     loaded = load_animation(path)
     assert loaded == animation
@@ -168,74 +184,130 @@ def set_track(index, key, value):
 
 
 BAD_DATA = [
-    (lambda d: d.update(format="blender-action"),
-     r"format = 'blender-action' is not 'kfanim-animation'; this is not a kfanim animation"),
+    (
+        lambda d: d.update(format="blender-action"),
+        r"format = 'blender-action' is not 'kfanim-animation'; this is not a kfanim animation",
+    ),
     (lambda d: d.pop("format"), r"the field 'format' is missing"),
-    (lambda d: d.update(version=2),
-     r"version 2 is newer than this kfanim understands \(1\); update kfanim"),
+    (
+        lambda d: d.update(version=2),
+        r"version 2 is newer than this kfanim understands \(1\); update kfanim",
+    ),
     (lambda d: d.update(version="1"), r"version must be a whole number >= 1; got the text '1'"),
     (lambda d: d.update(version=0), r"version must be a whole number >= 1"),
-    (lambda d: d.pop("tracks"), r"the field 'tracks' is missing \(required: format, version, "
-                                r"tracks\)"),
-    (lambda d: d.update(author="me"), r"the file has an unknown field 'author'; allowed fields: "
-                                      r"format, version, name, fps, units, tracks"),
+    (
+        lambda d: d.pop("tracks"),
+        r"the field 'tracks' is missing \(required: format, version, "
+        r"tracks\)",
+    ),
+    (
+        lambda d: d.update(author="me"),
+        r"the file has an unknown field 'author'; allowed fields: "
+        r"format, version, name, fps, units, tracks",
+    ),
     (lambda d: d.update(fps=-24), r"fps = -24.0 must be a finite number > 0"),
     (lambda d: d.update(fps="24"), r"fps must be a number of frames per second; got the text"),
     (lambda d: d.update(name=7), r"name must be a text"),
-    (lambda d: d["units"].update(angle="deg"),
-     r"units.angle = 'deg' is not supported; version 1 files use 'rad'"),
+    (
+        lambda d: d["units"].update(angle="deg"),
+        r"units.angle = 'deg' is not supported; version 1 files use 'rad'",
+    ),
     (lambda d: d["units"].update(mass="kg"), r"units has an unknown field 'mass'"),
     (lambda d: d.update(tracks={}), r"tracks must be a list; got an object"),
     (lambda d: d["tracks"].append(7), r"tracks\[3\] must be an object; got int 7"),
-    (lambda d: d["tracks"][0].pop("times"),
-     r"tracks\[0\] is missing the field 'times' \(required: name, times, values\)"),
-    (set_track(1, "colour", "red"), r"tracks\[1\] has an unknown field 'colour'; allowed fields: "
-                                    r"name, kind, interpolation, options, times, values"),
-    (set_track(0, "times", [0, 0.5, 0.5, 2.0]),
-     r"tracks\[0\].times\[2\] = 0.5 is not > tracks\[0\].times\[1\] = 0.5; key times must be "
-     r"strictly increasing"),
-    (set_track(1, "times", [0, 1.0, 1.5, 1.2]),
-     r"tracks\[1\].times\[3\] = 1.2 is not > tracks\[1\].times\[2\] = 1.5"),
+    (
+        lambda d: d["tracks"][0].pop("times"),
+        r"tracks\[0\] is missing the field 'times' \(required: name, times, values\)",
+    ),
+    (
+        set_track(1, "colour", "red"),
+        r"tracks\[1\] has an unknown field 'colour'; allowed fields: "
+        r"name, kind, interpolation, options, times, values",
+    ),
+    (
+        set_track(0, "times", [0, 0.5, 0.5, 2.0]),
+        r"tracks\[0\].times\[2\] = 0.5 is not > tracks\[0\].times\[1\] = 0.5; key times must be "
+        r"strictly increasing",
+    ),
+    (
+        set_track(1, "times", [0, 1.0, 1.5, 1.2]),
+        r"tracks\[1\].times\[3\] = 1.2 is not > tracks\[1\].times\[2\] = 1.5",
+    ),
     (set_track(0, "times", [-1, 0.5, 1.0, 2.0]), r"tracks\[0\].times\[0\] = -1.0 is negative"),
-    (set_track(0, "times", [0, "0.5", 1.0, 2.0]),
-     r"tracks\[0\].times\[1\] must be a number; got the text '0.5'"),
+    (
+        set_track(0, "times", [0, "0.5", 1.0, 2.0]),
+        r"tracks\[0\].times\[1\] must be a number; got the text '0.5'",
+    ),
     (set_track(0, "times", 3), r"tracks\[0\].times must be a list; got int 3"),
     (set_track(0, "times", []), r"tracks\[0\].times is empty; a track needs at least one key"),
     (set_track(2, "values", [0, True]), r"tracks\[2\].values\[1\] must be a number; got true"),
-    (set_track(0, "values", [[0, 0, 0], [1, 1], [2, 0, 0], [3, 1, 1]]),
-     r"tracks\[0\].values\[1\] has 2 numbers; every key of this track needs 3 \(like "
-     r"tracks\[0\].values\[0\]\)"),
-    (set_track(0, "values", [[0, 0], [1, 1], [2, 0], [3, 1]]),
-     r"tracks\[0\].values\[0\] the 'position' track must be a vector track of 3 numbers per key"),
-    (set_track(0, "values", [[0, 0, 0], [1, 1, 0], [2, 0, 0]]),
-     r"tracks\[0\].values has 3 keys; it needs one per key time \(4, as in tracks\[0\].times\)"),
-    (set_track(1, "values", [[0, 0], [0, 0], [0, 1], [0, 2]]),
-     r"tracks\[1\].values\[0\] has 2 numbers; an orientation key needs 3 angles"),
-    (set_track(0, "interpolation", "cubic-spline"),
-     r"tracks\[0\].interpolation = 'cubic-spline' is not known for a vector track; use one of "
-     r"'linear', 'hermite', 'catmull-rom', 'kochanek-bartels', 'polynomial', 'bezier', "
-     r"'bspline'"),
-    (set_track(1, "interpolation", "squad"),
-     r"tracks\[1\].interpolation = 'squad' is not known for a orientation track; use one of "
-     r"'matrix-lerp', 'matrix-lerp-reortho', 'euler-lerp', 'slerp'"),
+    (
+        set_track(0, "values", [[0, 0, 0], [1, 1], [2, 0, 0], [3, 1, 1]]),
+        r"tracks\[0\].values\[1\] has 2 numbers; every key of this track needs 3 \(like "
+        r"tracks\[0\].values\[0\]\)",
+    ),
+    (
+        set_track(0, "values", [[0, 0], [1, 1], [2, 0], [3, 1]]),
+        r"tracks\[0\].values\[0\] has 2 numbers; the 'position' track needs 3 numbers per key "
+        r"\(x, y, z\)",
+    ),
+    (
+        set_track(0, "kind", "orientation"),
+        r"tracks\[0\].interpolation = 'catmull-rom' is not known for an orientation track",
+    ),
+    (
+        lambda d: d["tracks"][0].update(kind="orientation", interpolation="slerp"),
+        r"tracks\[0\].kind = 'orientation' is not allowed for the 'position' track; it is a vector "
+        r"track of 3 numbers per key",
+    ),
+    (
+        lambda d: d["tracks"][1].update(kind="vector", interpolation="linear", options={}),
+        r"tracks\[1\].kind = 'vector' is not allowed for the 'orientation' track",
+    ),
+    (
+        set_track(0, "values", [[0, 0, 0], [1, 1, 0], [2, 0, 0]]),
+        r"tracks\[0\].values has 3 keys; it needs one per key time \(4, as in tracks\[0\].times\)",
+    ),
+    (
+        set_track(1, "values", [[0, 0], [0, 0], [0, 1], [0, 2]]),
+        r"tracks\[1\].values\[0\] has 2 numbers; an orientation key needs 3 angles",
+    ),
+    (
+        set_track(0, "interpolation", "cubic-spline"),
+        r"tracks\[0\].interpolation = 'cubic-spline' is not known for a vector track; use one of "
+        r"'linear', 'hermite', 'catmull-rom', 'kochanek-bartels', 'polynomial', 'bezier', "
+        r"'bspline'",
+    ),
+    (
+        set_track(1, "interpolation", "squad"),
+        r"tracks\[1\].interpolation = 'squad' is not known for an orientation track; use one of "
+        r"'matrix-lerp', 'matrix-lerp-reortho', 'euler-lerp', 'slerp'",
+    ),
     (set_track(0, "interpolation", None), r"tracks\[0\].interpolation must be a text; got null"),
-    (set_track(1, "kind", "quaternion"),
-     r"tracks\[1\].kind = 'quaternion' is not a track kind; use 'vector' or 'orientation'"),
-    (set_track(1, "kind", "vector"),
-     r"tracks\[1\].interpolation = 'slerp' is not known for a vector track"),
-    (set_track(0, "kind", "orientation"),
-     r"tracks\[0\].interpolation = 'catmull-rom' is not known for a orientation track"),
-    (set_track(2, "name", "position"),
-     r"tracks\[2\].name = 'position' is also the name of tracks\[0\]; track names must be unique"),
+    (
+        set_track(1, "kind", "quaternion"),
+        r"tracks\[1\].kind = 'quaternion' is not a track kind; use 'vector' or 'orientation'",
+    ),
+    (
+        set_track(1, "kind", "vector"),
+        r"tracks\[1\].interpolation = 'slerp' is not known for a vector track",
+    ),
+    (
+        set_track(2, "name", "position"),
+        r"tracks\[2\].name = 'position' is also the name of tracks\[0\]; track names must be "
+        "unique",
+    ),
     (set_track(2, "name", ""), r"tracks\[2\].name must be a non-empty text"),
-    (set_track(1, "options", {"order": "xxz", "convention": "fixed"}),
-     r"tracks\[1\].options.order = 'xxz' is not allowed; use one of 'xyz'"),
-    (set_track(0, "options", {"tension": 0.5}),
-     r"tracks\[0\].options has an unknown key 'tension'; 'catmull-rom' takes no options"),
+    (
+        set_track(1, "options", {"order": "xxz", "convention": "fixed"}),
+        r"tracks\[1\].options.order = 'xxz' is not allowed; use one of 'xyz', 'xzy'",
+    ),
+    (
+        set_track(0, "options", {"tension": 0.5}),
+        r"tracks\[0\].options has an unknown key 'tension'; 'catmull-rom' takes no options",
+    ),
     (set_track(0, "options", []), r"tracks\[0\].options must be an object \(a dict\)"),
-    (set_track(0, "values", [[0, 0, 0], [1, 1, 0], [2, 0, 0], [3, 1, 1e999]]),
-     r"tracks\[0\].values\[3\]\[2\] = inf is not a finite number"),
-]  # fmt: skip
+]
 
 
 @pytest.mark.parametrize(("change", "message"), BAD_DATA)
@@ -248,23 +320,29 @@ def test_bad_fields_raise_keyframe_error_naming_file_and_field(tmp_path, change,
 
 
 @pytest.mark.parametrize(
-    ("literal", "text"), [("NaN", "NaN"), ("Infinity", "Infinity"), ("-Infinity", "-Infinity")]
+    ("literal", "problem"),
+    [
+        ("NaN", "= NaN; numbers must be finite \\(no NaN or Infinity\\)"),
+        ("Infinity", "= Infinity; numbers must be finite"),
+        ("-Infinity", "= -Infinity; numbers must be finite"),
+        ("1e999", "= inf is not a finite number"),
+        ("-1e400", "= -inf is not a finite number"),
+    ],
 )
-def test_nan_and_infinity_literals_are_rejected_with_their_field(tmp_path, literal, text):
+def test_nan_and_infinity_literals_are_rejected_with_their_field(tmp_path, literal, problem):
     raw = json.dumps(VALID).replace("[2, 0, 0]", f"[2, {literal}, 0]")
-    with pytest.raises(
-        KeyframeError,
-        match=rf"anim.json: tracks\[0\].values\[2\]\[1\] = {text}; numbers must be finite "
-        r"\(no NaN or Infinity\)",
-    ):
+    with pytest.raises(KeyframeError, match=r"anim.json: tracks\[0\].values\[2\]\[1\] " + problem):
         load_animation(write(tmp_path, raw))
 
 
 def test_truncated_json_names_line_and_column(tmp_path):
     text = json.dumps(VALID, indent=2)
     path = write(tmp_path, text[: len(text) // 2])
-    with pytest.raises(KeyframeError, match=r"anim.json: invalid JSON at line \d+, column \d+: "
-                       r".*\(the file ends too early: is it truncated\?\)"):  # fmt: skip
+    with pytest.raises(
+        KeyframeError,
+        match=r"anim.json: invalid JSON at line \d+, column \d+: "
+        r".*\(the file ends too early: is it truncated\?\)",
+    ):
         load_animation(path)
 
 
@@ -285,12 +363,18 @@ def test_invalid_json_names_line_and_column(tmp_path):
         (b"[1, 2]", r"the file must hold a JSON object \{...\}; got a list of 2"),
         (b'"kfanim"', r"the file must hold a JSON object"),
         (b"[" * 100000 + b"]" * 100000, r"invalid JSON: nested too deeply"),
-        (b'{"format": "kfanim-animation", "version": 1, "version": 1, "tracks": []}',
-         r"has the field 'version' twice"),
-        (b'{"format": "kfanim-animation", "version": 1, "tracks": [], "fps": 1' + b"0" * 5000
-         + b"}", r"invalid JSON: "),
+        (
+            b'{"format": "kfanim-animation", "version": 1, "version": 1, "tracks": []}',
+            r"has the field 'version' twice",
+        ),
+        (
+            b'{"format": "kfanim-animation", "version": 1, "tracks": [], "fps": 1'
+            + b"0" * 5000
+            + b"}",
+            r"invalid JSON: ",
+        ),
     ],
-)  # fmt: skip
+)
 def test_unreadable_contents(raw, message):
     with pytest.raises(KeyframeError, match=r"^upload.json: " + message):
         loads_animation(raw, "upload.json")
@@ -304,8 +388,11 @@ def test_utf8_byte_order_mark_is_accepted():
 def test_files_that_are_too_large(tmp_path):
     path = write(tmp_path, VALID)
     size = path.stat().st_size
-    with pytest.raises(KeyframeError, match=rf"the file is too large: {size:,} bytes; at most "
-                       r"max_bytes = 100"):  # fmt: skip
+    with pytest.raises(
+        KeyframeError,
+        match=rf"the file is too large: {size:,} bytes; at most "
+        r"max_bytes = 100",
+    ):
         load_animation(path, max_bytes=100)
     assert load_animation(path, max_bytes=size).name == "hop"
     upload = json.dumps(VALID).encode()

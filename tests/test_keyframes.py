@@ -36,11 +36,20 @@ def local_parameter(t):
 # --------------------------------------------------------------------------------------------
 def test_interpolation_names():
     assert Track.INTERPOLATIONS["vector"] == (
-        "linear", "hermite", "catmull-rom", "kochanek-bartels", "polynomial", "bezier", "bspline",
-    )  # fmt: skip
+        "linear",
+        "hermite",
+        "catmull-rom",
+        "kochanek-bartels",
+        "polynomial",
+        "bezier",
+        "bspline",
+    )
     assert Track.INTERPOLATIONS["orientation"] == (
-        "matrix-lerp", "matrix-lerp-reortho", "euler-lerp", "slerp",
-    )  # fmt: skip
+        "matrix-lerp",
+        "matrix-lerp-reortho",
+        "euler-lerp",
+        "slerp",
+    )
 
 
 def test_linear_track_is_numpy_interp_and_holds_the_ends():
@@ -175,8 +184,10 @@ def test_track_arrays_are_read_only():
 # --------------------------------------------------------------------------------------------
 # orientation tracks
 # --------------------------------------------------------------------------------------------
-@pytest.mark.parametrize(("order", "convention"), [("xyz", "fixed"), ("yxz", "euler"),
-                                                    ("zxz", "euler"), ("zyx", "fixed")])  # fmt: skip
+@pytest.mark.parametrize(
+    ("order", "convention"),
+    [("xyz", "fixed"), ("yxz", "euler"), ("zxz", "euler"), ("zyx", "fixed")],
+)
 def test_slerp_track_against_scipy_slerp(order, convention):
     options = {"order": order, "convention": convention}
     track = Track("orientation", TIMES, ANGLES, "slerp", options=options)
@@ -224,11 +235,15 @@ def test_reorthonormalized_lerp_cross_gives_rotations_through_the_keys():
     track = Track("orientation", TIMES, ANGLES, "matrix-lerp-reortho")
     assert track.options["method"] == "cross"
     matrices = track.matrices(QUERY)
-    np.testing.assert_allclose(matrices @ matrices.transpose(0, 2, 1), np.broadcast_to(
-        np.eye(3), matrices.shape), atol=1e-12)  # fmt: skip
+    np.testing.assert_allclose(
+        matrices @ matrices.transpose(0, 2, 1),
+        np.broadcast_to(np.eye(3), matrices.shape),
+        atol=1e-12,
+    )
     np.testing.assert_allclose(np.linalg.det(matrices), 1.0, atol=1e-12)
-    np.testing.assert_allclose(track.matrices(TIMES), scipy_rotation(ANGLES).as_matrix(),
-                               atol=1e-12)  # fmt: skip
+    np.testing.assert_allclose(
+        track.matrices(TIMES), scipy_rotation(ANGLES).as_matrix(), atol=1e-12
+    )
     # the first column keeps the direction of the lerped first column (the lesson's step 1)
     lerped = Track("orientation", TIMES, ANGLES, "matrix-lerp").matrices(QUERY)[:, :, 0]
     np.testing.assert_allclose(
@@ -273,26 +288,44 @@ def test_matrices_and_derivative_need_the_right_kind():
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"times": [0.0, 1.0, 1.0]}, r"track 'x': times\[2\] = 1.0 is not > times\[1\] = 1.0; "
-                                     "key times must be strictly increasing"),
+        (
+            {"times": [0.0, 1.0, 1.0]},
+            r"track 'x': times\[2\] = 1.0 is not > times\[1\] = 1.0; "
+            "key times must be strictly increasing",
+        ),
+        (
+            {"times": [0.0, 1.0, 1.0 + 1e-12]},
+            r"times\[2\] = 1.000000000001 is less than 1e-09 s "
+            r"after times\[1\] = 1.0; keys that close are one",
+        ),
         ({"times": [0.0, np.nan, 2.0]}, r"times\[1\] = nan is not a finite number"),
         ({"times": [-1.0, 1.0, 2.0]}, r"times\[0\] = -1.0 is negative"),
         ({"times": []}, r"times is empty"),
         ({"values": [[0, 0], [1, 1]]}, r"values has 2 keys; it needs one per key time \(3"),
         ({"values": [[0, 0], [1, np.inf], [2, 2]]}, r"values\[1\]\[1\] = inf is not finite"),
-        ({"interpolation": "cubic"}, r"interpolation = 'cubic' is not known for a vector track; "
-                                     r"use one of 'linear', 'hermite'"),
+        (
+            {"interpolation": "cubic"},
+            r"interpolation = 'cubic' is not known for a vector track; "
+            r"use one of 'linear', 'hermite'",
+        ),
         ({"interpolation": "slerp"}, r"'slerp' is not known for a vector track"),
         ({"kind": "scalar"}, r"kind = 'scalar' is not a track kind"),
-        ({"options": {"tension": 1}}, r"options has an unknown key 'tension'; 'catmull-rom' "
-                                      "takes no options"),
-        ({"interpolation": "bspline", "options": {"degree": 3}},
-         r"options.degree = 3 needs at least 4 keys; the track has 3"),
-        ({"interpolation": "hermite", "options": {"tangents": [[0, 0]]}},
-         r"options.tangents has shape \(1, 2\); it needs one tangent"),
+        (
+            {"options": {"tension": 1}},
+            r"options has an unknown key 'tension'; 'catmull-rom' "
+            "takes no options",
+        ),
+        (
+            {"interpolation": "bspline", "options": {"degree": 3}},
+            r"options.degree = 3 needs at least 4 keys; the track has 3",
+        ),
+        (
+            {"interpolation": "hermite", "options": {"tangents": [[0, 0]]}},
+            r"options.tangents has shape \(1, 2\); it needs one tangent",
+        ),
         ({"name": ""}, r"name must be a non-empty text"),
     ],
-)  # fmt: skip
+)
 def test_invalid_tracks_raise_keyframe_error_naming_the_field(kwargs, message):
     parts = {"name": "x", "times": [0.0, 1.0, 2.0], "values": [[0, 0], [1, 1], [2, 2]]}
     parts.update(kwargs)
@@ -310,8 +343,10 @@ def test_orientation_tracks_need_three_angles_and_known_options():
     with pytest.raises(KeyframeError, match=r"'euler-lerp' is not known for a vector track"):
         Track("spin", [0, 1], ANGLES[:2], "euler-lerp")
     assert Track("spin", [0, 1], ANGLES[:2], "euler-lerp", "orientation").kind == "orientation"
-    assert Track("orientation", [0, 1], ANGLES[:2]).options == {"order": "xyz",
-                                                                  "convention": "fixed"}  # fmt: skip
+    assert Track("orientation", [0, 1], ANGLES[:2]).options == {
+        "order": "xyz",
+        "convention": "fixed",
+    }
 
 
 def test_keyframe_error_is_a_value_error_with_source_and_field():
@@ -361,8 +396,9 @@ def test_hermite_tangents_follow_key_edits():
     track = Track("x", TIMES, VALUES, "hermite", options={"tangents": tangents})
     added = track.with_key(2.0, track(2.0))
     np.testing.assert_allclose(added.tangents[4], track.derivative(2.0), atol=1e-12)
-    np.testing.assert_allclose(added(np.linspace(0, 3, 31)), track(np.linspace(0, 3, 31)),
-                               atol=1e-12)  # fmt: skip
+    np.testing.assert_allclose(
+        added(np.linspace(0, 3, 31)), track(np.linspace(0, 3, 31)), atol=1e-12
+    )
     np.testing.assert_array_equal(track.without_key(0).tangents, tangents[1:])
     np.testing.assert_array_equal(track.with_key_moved(5, 0.2).tangents[1], tangents[5])
 
@@ -439,9 +475,9 @@ def test_pose_against_an_independent_computation(scale_dim, mode, options):
         lerped = np.column_stack([np.interp(t, TIMES, ANGLES[:, j]) for j in range(3)])
         rotation = scipy_rotation(lerped, order, convention).as_matrix()
     scale_track = animation["scale"]
-    scale = np.column_stack([
-        np.interp(t, scale_track.times, scale_track.values[:, j]) for j in range(scale_dim)
-    ])  # fmt: skip
+    scale = np.column_stack(
+        [np.interp(t, scale_track.times, scale_track.values[:, j]) for j in range(scale_dim)]
+    )
     position = Track("p", TIMES, VALUES).curve(t)
     expected = np.zeros((t.size, 4, 4))
     expected[:, :3, :3] = rotation @ (np.eye(3) * np.broadcast_to(scale, (t.size, 3))[:, None])
@@ -507,8 +543,9 @@ def test_sample_equals_per_frame_pose_and_avars(mode):
     assert samples.poses.shape == (105, 4, 4)
     for k in (0, 1, 50, 104):
         np.testing.assert_allclose(samples.poses[k], animation.pose(samples.times[k]), atol=1e-12)
-    np.testing.assert_allclose(samples.poses, np.array([animation.pose(t) for t in samples.times]),
-                               atol=1e-12)  # fmt: skip
+    np.testing.assert_allclose(
+        samples.poses, np.array([animation.pose(t) for t in samples.times]), atol=1e-12
+    )
     per_frame = [animation.avars(t) for t in samples.times]
     for name, values in samples.avars.items():
         np.testing.assert_allclose(values, [a[name] for a in per_frame], atol=1e-12)
@@ -532,16 +569,24 @@ def test_animation_editing_returns_new_objects():
     ("edit", "message"),
     [
         (lambda a: a.without_track("wheels"), r"there is no track 'wheels' to remove"),
-        (lambda a: a.with_track(Track("position", [0, 1], [0, 1])),
-         r"tracks\['position'\].values\[0\] the 'position' track must be a vector track of 3"),
-        (lambda a: a.with_track(Track("scale", [0, 1], [[0, 1], [1, 1]])),
-         r"the 'scale' track must be a vector track of 1 \(uniform\) or 3"),
-        (lambda a: a.with_track(Track("orientation", [0, 1], ANGLES[:2], "catmull-rom", "vector")),
-         r"the 'orientation' track must have kind 'orientation'"),
+        (
+            lambda a: a.with_track(Track("position", [0, 1], [0, 1])),
+            r"tracks\['position'\].values\[0\] has 1 numbers; the 'position' track needs 3",
+        ),
+        (
+            lambda a: a.with_track(Track("scale", [0, 1], [[0, 1], [1, 1]])),
+            r"values\[0\] has 2 numbers; the 'scale' track needs 1 \(uniform\) or 3",
+        ),
+        (
+            lambda a: a.with_track(
+                Track("orientation", [0, 1], ANGLES[:2], "catmull-rom", "vector")
+            ),
+            r"tracks\['orientation'\].kind = 'vector' is not allowed for the 'orientation' track",
+        ),
         (lambda a: a.with_track("position"), r"must be a Track"),
         (lambda a: a.with_fps(0), r"fps = 0.0 must be a finite number > 0"),
     ],
-)  # fmt: skip
+)
 def test_invalid_animation_edits_raise_and_leave_it_intact(edit, message):
     animation = make_animation()
     before = animation.to_dict()
@@ -568,6 +613,14 @@ def test_equality_and_repr():
 
 
 def test_import_kfanim_exports_the_keyframes_api():
-    for name in ("Track", "Animation", "KeyframeError", "load_animation", "save_animation",
-                 "loads_animation", "default_animation", "Samples"):  # fmt: skip
+    for name in (
+        "Track",
+        "Animation",
+        "KeyframeError",
+        "load_animation",
+        "save_animation",
+        "loads_animation",
+        "default_animation",
+        "Samples",
+    ):
         assert getattr(kf, name) is getattr(kf.keyframes, name)

@@ -371,6 +371,16 @@ def test_apply_rigid_writes_into_out_for_every_block_size(count):
     np.testing.assert_allclose(in_place, points @ R.T + t, atol=1e-14)
 
 
+def test_apply_rigid_keeps_float32_vertices_float32():
+    rng = np.random.default_rng(RNG_SEED)
+    R, t = random_rotations(1)[0], rng.normal(size=3)
+    points = rng.normal(size=(5000, 3)).astype(np.float32)
+    out = np.empty_like(points)
+    assert kf.apply_rigid(R, t, points, out=out) is out
+    assert kf.apply_rigid(R, t, points).dtype == np.float32
+    np.testing.assert_allclose(out, points.astype(float) @ R.T + t, atol=1e-5)
+
+
 def test_apply_rigid_takes_any_matrix_and_stacks():
     rng = np.random.default_rng(RNG_SEED)
     shear = kf.matrix_lerp(np.eye(3), kf.rot_z(np.pi / 2), 0.5)
@@ -417,8 +427,10 @@ def test_matrix_lerp_stacks_over_u_and_hits_the_keys():
 
 def orthonormality_oracle(M):
     a, b, c = M.T
+
     def angle(p, q):  # noqa: E306
         return np.arccos(np.clip(p @ q / np.linalg.norm(p) / np.linalg.norm(q), -1, 1))
+
     return (
         np.sqrt(np.sum((M.T @ M - np.eye(3)) ** 2)),
         np.linalg.det(M),
@@ -542,9 +554,7 @@ def test_quat_from_matrix_exact_half_turns():
 def test_matrix_quaternion_matrix_round_trip(q):
     R = kf.quat_to_matrix(q)
     assert_rotation(R, atol=1e-14)
-    np.testing.assert_allclose(
-        R, Rotation.from_quat(q, scalar_first=True).as_matrix(), atol=1e-14
-    )
+    np.testing.assert_allclose(R, Rotation.from_quat(q, scalar_first=True).as_matrix(), atol=1e-14)
     back = kf.quat_from_matrix(R)
     assert same_rotation_quat(back, q / np.linalg.norm(q))
     np.testing.assert_allclose(kf.quat_to_matrix(back), R, atol=2e-15)

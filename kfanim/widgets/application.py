@@ -420,7 +420,7 @@ def check_load_transform(fn: Callable) -> CheckResult:
     result = CheckResult(f"Bonus, {_name(fn)}(path)")
     cases = (
         ("turn.json", TRANSFORM_FILE_EXAMPLE),
-        ("other_order.json", {"rotation_deg": [-35.0, 50.0, 15.0], "order": "zyx",
+        ("other_order.json", {"rotation_deg": [-35.0, 50.0, 15.0], "order": "yzx",
                               "translation": [0.0, 2.0, 0.25]}),
     )  # fmt: skip
     with tempfile.TemporaryDirectory(prefix="kfanim-check-") as folder:
@@ -585,10 +585,12 @@ class KeyPressExplorer(Explorer):
         self.show_info("Point at the picture, then press keys (see the table).")
 
     def _frame_camera(self) -> None:
-        from ..render import camera_for, motion_bounds
+        from ..render import camera_for, motion_points
 
         times = np.linspace(0.0, max(self.animation.duration, 1e-9), 200)
-        position, focus = camera_for(motion_bounds(self.animation, self.original, times))
+        extent = motion_points(self.animation, self.original, times)
+        width, height = self.viewer.size
+        position, focus = camera_for(extent, aspect=width / height)
         self.viewer.look_at(position=position, focus=focus)
 
     def _build_widgets(self) -> None:

@@ -195,6 +195,7 @@ class _MouseDrag:
     """
 
     _drag: tuple | None = None
+    _grab = np.zeros(2)
 
     def _connect_mouse(self) -> None:
         canvas = self.figure.canvas
@@ -228,14 +229,19 @@ class _MouseDrag:
             return
         self._drag = self.pick(event.x, event.y)
         if self._drag is not None:
-            self._picked(self._drag[0], self._drag[1])
+            kind, index, ax = self._drag
+            points = dict((k, p) for k, a, p in self._handles() if a is ax)[kind]
+            # keep the offset between the press and the handle: the handle does not jump
+            self._grab = np.asarray(points, dtype=float).reshape(-1, 2)[index] - (
+                ax.transData.inverted().transform((event.x, event.y)))
+            self._picked(kind, index)
 
     @guarded
     def _on_motion(self, event) -> None:
         if self._drag is None:
             return
         kind, index, ax = self._drag
-        x, y = ax.transData.inverted().transform((event.x, event.y))
+        x, y = ax.transData.inverted().transform((event.x, event.y)) + self._grab
         self._dragged(kind, index, float(x), float(y))
 
     @guarded
@@ -569,7 +575,10 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
         if kind == "key":
             times, values = self.times.copy(), self.values.copy()
             times[i], values[i] = x, y
-            self._apply(times=times, values=values)
+            try:
+                self._apply(times=times, values=values)
+            except ValueError as error:
+                raise ValueError(f"key {i} cannot move to t = {x:.2f}: {error}") from error
         else:
             ax = self.axes["curve"]
             dx_pixels = abs(ax.transData.transform((x, y))[0]
@@ -624,14 +633,15 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
         basis = curves.hermite_basis(u)
         a["u_cursor"].set_xdata([u, u])
         a["basis_dots"].set_offsets(np.column_stack([np.full(4, u), basis]))
-        terms = basis * self.segment_geometry()
-        self._set_bars(terms, value)
+        self._set_bars(basis * self.segment_geometry(), value)
         self.matrix.value = self._matrix_html(u, value)
         ax = self.axes["curve"]
         changed = plot.fit_limits(ax, x=np.concatenate([grid, handles[:, 0]]),
                                   y=np.concatenate([a["curve"].get_ydata(), handles[:, 1]]))
         changed |= self.vel.fit() | self.acc.fit()
-        changed |= plot.fit_limits(self.axes["bars"], y=np.append(np.cumsum(terms), [0.0, value]))
+        # bar limits that hold for every u of this segment, so the u slider only blits
+        every_u = curves.hermite_basis(np.linspace(0.0, 1.0, 21)) * self.segment_geometry()
+        changed |= plot.fit_limits(self.axes["bars"], y=np.append(np.cumsum(every_u, axis=1), 0.0))
         self._draw(full or changed)
 
     def _set_bars(self, terms: np.ndarray, value: float) -> None:
@@ -729,8 +739,8 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
         fig = self.figure
         grid = fig.add_gridspec(3, 1, height_ratios=[2.0, 0.9, 0.9], hspace=0.35, left=0.08,
                                 right=0.98, top=0.94, bottom=0.08)
-        ax = plot.style_axes(fig.add_subplot(grid[0]),
-                             "Catmull-Rom / Kochanek-Bartels (drag the keys)", None, "P(t)")
+        ax = plot.style_axes(fig.add_subplot(grid[0]), "Catmull-Rom / Kochanek-Bartels", None,
+                             "P(t)")
         vel = plot.style_axes(fig.add_subplot(grid[1], sharex=ax), None, None, "velocity")
         acc = plot.style_axes(fig.add_subplot(grid[2], sharex=ax), None, "time t",
                               "acceleration")
@@ -755,7 +765,9 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
                                 markersize=12, zorder=6)[0]
         a["label"] = ax.text(0.01, 0.97, "", transform=ax.transAxes, va="top", fontsize=7.5,
                              bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"})
-        ax.legend(loc="upper right", ncols=2, fontsize=6.5)
+        fig.legend(handles=[a["curve"], a["chords"], a["reference"], a["uniform"]],
+                   loc="upper right", bbox_to_anchor=(0.985, 0.995), ncols=4, fontsize=6.5,
+                   frameon=False)
         self.vel = plot.DerivativeAxes(vel, key_times=self.times)
         self.acc = plot.DerivativeAxes(acc, colors=(COLORS["acceleration"],),
                                        key_times=self.times)
@@ -781,7 +793,9 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
         self._control("time", time, self._on_time)
         for name, slider in (("tension", tension), ("continuity", continuity), ("bias", bias)):
             self._control(name, slider, self._on_tcb)
-        return [widgets.HBox([widgets.VBox([widgets.HBox([key, uniform]), time]),
+        hint = widgets.HTML("<i style='color:#666'>drag the keys with the mouse (time and "
+                            "value)</i>")
+        return [widgets.HBox([widgets.VBox([widgets.HBox([key, uniform]), time, hint]),
                               widgets.VBox([tension, continuity, bias])])]
 
     # -- state ------------------------------------------------------------------------------
@@ -838,7 +852,10 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
     def _dragged(self, kind: str, index: int, x: float, y: float) -> None:
         times, values = self.times.copy(), self.values.copy()
         times[index], values[index] = x, y
-        self._apply(times=times, values=values)
+        try:
+            self._apply(times=times, values=values)
+        except ValueError as error:
+            raise ValueError(f"key {index} cannot move to t = {x:.2f}: {error}") from error
         if index == self.key:
             self._show_on("time", float(self.times[index]))
 
@@ -870,11 +887,11 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
         a["selected"].set_data([times[self.key]], [values[self.key]])
         k = self.key
         a["label"].set_text(
-            f"key {k}: t = {times[k]:.2f}, P' = ({values[k + 1]:.2f} - {values[k - 1]:.2f})"
+            f"key {k} at t = {times[k]:.2f}:  $P'_{{{k}}}$ = ({values[k + 1]:.2f} - {values[k - 1]:.2f})"
             f" / ({times[k + 1]:.2f} - {times[k - 1]:.2f}) = "
             f"{float(curves.catmull_rom_tangents(times, values)[k]):.3f}"
-            + ("" if classic else f";  KB out = {float(outgoing[k]):.3f}, "
-               f"in = {float(incoming[k]):.3f}")
+            + ("" if classic else f"\nKochanek-Bartels: out {float(outgoing[k]):.3f}, "
+               f"in {float(incoming[k]):.3f}")
         )
         samples = plot.PiecewiseSamples(times, SAMPLES)
         self.vel.set_data(samples.gapped_times, samples.gapped(curve.derivative(samples.times)))
@@ -946,14 +963,17 @@ class PolynomialExplorer(_FigureExplorer):
         self._finish(moving, [widgets.HBox([count_slider, spacing_buttons])])
 
     def key_times(self, count: int | None = None, spacing: str | None = None) -> np.ndarray:
-        """Equally spaced keys, or Chebyshev points ``(a+b)/2 - (b-a)/2 cos((2k+1)pi/(2n))``."""
+        """Equally spaced keys, or Chebyshev points ``(a+b)/2 - (b-a)/2 cos(k pi/(n-1))``.
+
+        (The Chebyshev extreme points, k = 0..n-1: they include both ends of the interval.)
+        """
         count = self.count if count is None else count
         spacing = self.spacing if spacing is None else spacing
         low, high = self.interval
         if spacing == "equal":
             return np.linspace(low, high, count)
         k = np.arange(count)
-        return 0.5 * (low + high) - 0.5 * (high - low) * np.cos((2 * k + 1) * np.pi / (2 * count))
+        return 0.5 * (low + high) - 0.5 * (high - low) * np.cos(k * np.pi / (count - 1))
 
     def _set_keys(self) -> None:
         self.times = self.key_times()
@@ -1467,7 +1487,8 @@ class LocalGlobalExplorer(_FigureExplorer):
 
     def _build_controls(self) -> list:
         n = self.times.size
-        low, high, step = _span_range(self.original, self.original.min(), self.original.max())
+        low, high, step = _span_range(self.original, self.original.min(), self.original.max(),
+                                      room=1.5)
         key = _dropdown("key", [(f"key {i}", i) for i in range(n)], self.key)
         value = _float_slider("its value", self.values[self.key], low, high, step)
         reset = widgets.Button(description="reset keys", layout=widgets.Layout(width="110px"))

@@ -172,10 +172,10 @@ class SceneExplorer(Explorer):
     The static picture is the scene's screenshot (and the 2D figure below it, if any).
     """
 
-    def __init__(self, mesh: Mesh | None, size, shape=(1, 1)) -> None:
+    def __init__(self, mesh: Mesh | None, size, shape=(1, 1), multi_samples: int = 4) -> None:
         super().__init__()
         self.mesh = default_mesh() if mesh is None else mesh
-        self.viewer = scene.Viewer(size=size, shape=shape)
+        self.viewer = scene.Viewer(size=size, shape=shape, multi_samples=multi_samples)
         self.controls: dict[str, widgets.Widget] = {}
         self.meshes: dict[str, object] = {}
         self.updates = 0
@@ -284,11 +284,11 @@ class RigidTransformExplorer(SceneExplorer):
                                         *(self.controls[n] for n in names)]))  # fmt: skip
         self.readout = widgets.HTML()
         v = self.viewer
-        scene.WorldAxes(v, length=1.2)
+        scene.WorldAxes(v, length=1.0)
         self._add_mesh("first", color=scene.COLORS["ghost"], opacity=0.3)
         self._add_mesh("mesh")
-        self.axes = v.add_object_axes(length=0.75)
-        v.look_at(position=(3.0, 2.0, 3.6))
+        self.axes = v.add_object_axes(length=0.6)
+        v.look_at(position=(2.0, 1.4, 2.4))
         self._finish(widgets.VBox(groups), [self.readout])
         self.update()
 
@@ -352,8 +352,7 @@ class MatrixLerpExplorer(SceneExplorer):
     """
 
     PANELS = ("lerp", "cross", "svd")
-    TITLES = ("matrix lerp (not a rotation)", "re-orthonormalized: cross (lesson)",
-              "re-orthonormalized: SVD")  # fmt: skip
+    TITLES = ("lerp: not a rotation", "repaired: cross (lesson)", "repaired: SVD")
 
     def __init__(
         self,
@@ -363,7 +362,7 @@ class MatrixLerpExplorer(SceneExplorer):
         mesh: Mesh | None = None,
         size: tuple[int, int] = (840, 300),
     ) -> None:
-        super().__init__(mesh, size, shape=(1, 3))
+        super().__init__(mesh, size, shape=(1, 3), multi_samples=0)
         self.presets = _lerp_presets()
         if start is not None or end is not None:
             start = np.eye(3) if start is None else rotations.rigid(start).rotation
@@ -409,10 +408,10 @@ class MatrixLerpExplorer(SceneExplorer):
         for k, pair in enumerate(("ab", "bc", "ca")):
             self.lines[pair] = right.plot([], [], color=AXIS_COLORS[k], label=f"({pair[0]}, "
                                           f"{pair[1]})")[0]  # fmt: skip
-        left.set(xlim=(0, 1), ylim=(-0.05, 1.1))
-        right.set(xlim=(0, 1), ylim=(0, 180), yticks=(0, 45, 90, 135, 180))
-        left.legend(loc="lower left", ncols=2)
-        right.legend(loc="lower left", ncols=3)
+        left.set(xlim=(0, 1), ylim=(-0.05, 1.35))
+        right.set(xlim=(0, 1), ylim=(0, 215), yticks=(0, 45, 90, 135, 180))
+        left.legend(loc="upper center", ncols=4, handlelength=1.2, columnspacing=0.8)
+        right.legend(loc="upper center", ncols=3, handlelength=1.2, columnspacing=0.8)
         self.cursors = [ax.axvline(0.5, color=plot.COLORS["cursor"], lw=1) for ax in (left, right)]
         self.dots = {
             "left": left.plot([], [], "o", color="#444444", ms=4)[0],
@@ -726,7 +725,7 @@ class GimbalExplorer(SceneExplorer):
         scene.WorldAxes(v, length=1.25, labels=True)
         self.rig = v.add_gimbal_rig(order)
         self._add_mesh("mesh")
-        v.look_at(position=(2.6, 1.7, 3.1))
+        v.look_at(position=(2.1, 1.4, 2.5))
         self.readout = widgets.HTML()
         controls = widgets.VBox([*(self.controls[f"angle{k}"] for k in range(3)), self.gauge,
                                  self.controls["lock"], self.readout])  # fmt: skip
@@ -790,13 +789,15 @@ def gimbal_explorer(
 
 
 def _euler_presets() -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    return {
-        "flip: near keys, far angles": (np.radians([20.0, 70.0, 10.0]),
-                                        np.radians([-140.0, 100.0, -150.0])),
-        "through lock: pitch over 90\u00b0": (np.radians([-60.0, 40.0, 30.0]),
-                                              np.radians([80.0, 140.0, -60.0])),
-        "plain: small turn": (np.radians([0.0, 10.0, 0.0]), np.radians([60.0, 40.0, 30.0])),
+    """Key pairs (Euler angles yxz) that show what goes wrong when angles are lerped."""
+    pairs = {
+        "flip: keys 10\u00b0 apart, angles far apart": ([0.0, 10.0, 0.0], [180.0, 160.0, 180.0]),
+        "near lock: pitch 75\u00b0, yaw and roll opposite": ([-80.0, 75.0, 80.0],
+                                                            [80.0, 75.0, -80.0]),
+        "through lock: pitch 45\u00b0 \u2192 135\u00b0": ([0.0, 45.0, 0.0], [90.0, 135.0, 90.0]),
+        "plain: a small turn": ([0.0, 10.0, 0.0], [60.0, 40.0, 30.0]),
     }  # fmt: skip
+    return {name: (np.radians(a), np.radians(b)) for name, (a, b) in pairs.items()}
 
 
 class _KeysExplorer(SceneExplorer):
@@ -804,9 +805,10 @@ class _KeysExplorer(SceneExplorer):
     sub-view per method with the two keys as ghosts and the path of the nose tip."""
 
     METHODS: tuple[tuple[str, str], ...] = ()
+    GHOSTS = True
 
     def __init__(self, start, end, order, u, mesh, size, presets) -> None:
-        super().__init__(mesh, size, shape=(1, len(self.METHODS)))
+        super().__init__(mesh, size, shape=(1, len(self.METHODS)), multi_samples=0)
         rotations.check_order(order)
         self.order = order
         self.presets = dict(presets)
@@ -827,12 +829,18 @@ class _KeysExplorer(SceneExplorer):
             v.subplot(index)
             v.add_title(label)
             scene.WorldAxes(v, length=0.8, labels=False)
-            self._add_mesh(f"{method}:start", color=scene.COLORS["ghost"], opacity=0.22)
-            self._add_mesh(f"{method}:end", color=scene.COLORS["ghost"], opacity=0.22)
+            if self.GHOSTS:
+                for key in ("start", "end"):
+                    self._add_mesh(f"{method}:{key}", smooth=False, color=scene.COLORS["ghost"],
+                                   opacity=0.18)  # fmt: skip
             self._add_mesh(method)
             self.paths[method] = v.add_path(np.zeros((SAMPLES, 3)))
             self.markers[method] = v.add_marker(self.nose, radius=0.035)
-        self._marker_template = np.array(self.markers[self.METHODS[0][1]].points) - self.nose
+            for key, color in (("start", "#2e7d32"), ("end", "#c62828")):
+                self.markers[f"{method}:{key}"] = v.add_marker(self.nose, 0.022, color)
+        first = self.METHODS[0][1]
+        self._marker_template = np.array(self.markers[first].points) - self.nose
+        self._small_template = np.array(self.markers[f"{first}:start"].points) - self.nose
         v.look_at(position=(1.5, 1.0, 1.8))
 
     @property
@@ -854,9 +862,14 @@ class _KeysExplorer(SceneExplorer):
         start, end = self.keys
         key_matrices = rotations.euler_angles(np.stack([start, end]), self.order)
         for _, method in self.METHODS:
-            self._place(f"{method}:start", key_matrices[0])
-            self._place(f"{method}:end", key_matrices[1])
-            self.viewer.set_points(self.paths[method], self.path(method, u) @ self.nose)
+            if self.GHOSTS:
+                self._place(f"{method}:start", key_matrices[0])
+                self._place(f"{method}:end", key_matrices[1])
+            path = self.path(method, u) @ self.nose
+            self.viewer.set_points(self.paths[method], path)
+            for key, point in (("start", path[0]), ("end", path[-1])):
+                marker = self.markers[f"{method}:{key}"]
+                self.viewer.set_points(marker, self._small_template + point)
 
     def _update_poses(self) -> float:
         u = float(self.controls["u"].value)
@@ -916,7 +929,10 @@ def euler_interpolation_explorer(
 
 def _comparison_presets() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     return {
-        "a wide turn": (np.radians([0.0, 0.0, 0.0]), np.radians([150.0, 50.0, 60.0])),
+        "a wide turn: 0\u00b0 \u2192 (150\u00b0, 50\u00b0, 60\u00b0)": (
+            np.zeros(3),
+            np.radians([150.0, 50.0, 60.0]),
+        ),
         **_euler_presets(),
     }
 
@@ -927,22 +943,23 @@ class InterpolationComparisonExplorer(_KeysExplorer):
     (only slerp is constant)."""
 
     METHODS = tuple(ORIENTATION_METHODS.items())
+    GHOSTS = False
     COLORS = ("#7f7f7f", "#d62728", "#2ca02c", "#1f77b4")
 
     def __init__(self, start=None, end=None, order="yxz", u=0.5, mesh=None,
                  size=(960, 270)) -> None:  # fmt: skip
         super().__init__(start, end, order, u, mesh, size, _comparison_presets())
         with plot.lesson_style():
-            self.figure = plot.new_figure(figsize=(6.4, 2.3), dpi=80)
+            self.figure = plot.new_figure(figsize=(7.0, 2.3), dpi=80)
             ax = self.figure.subplots()
-            self.figure.subplots_adjust(left=0.09, right=0.98, bottom=0.2, top=0.88)
+            self.figure.subplots_adjust(left=0.08, right=0.64, bottom=0.2, top=0.88)
         plot.style_axes(ax, "angular speed (\u00b0 per unit u)", "u")
         self.ax = ax
         self.lines = {
             method: ax.plot([], [], color=color, label=label)[0]
             for (label, method), color in zip(self.METHODS, self.COLORS, strict=True)
         }
-        ax.legend(loc="upper right", ncols=2)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), handlelength=1.2)
         ax.set_xlim(0, 1)
         self.cursor = ax.axvline(0.5, color=plot.COLORS["cursor"], lw=1)
         self.blitter = plot.Blitter(self.figure, [self.cursor])

@@ -362,8 +362,11 @@ def kernel_eval(page, code: str):
 
 ERRORS_JS = """() => {
     const problems = [];
-    const panel = window.jupyterapp.shell.currentWidget;
-    Array.from(panel.content.model.cells).forEach((cell, index) => {
+    const app = window.jupyterapp;  // JupyterLab; Voila has no app: the DOM alone is read
+    const panel = app && app.shell.currentWidget;
+    const cells = panel && panel.content && panel.content.model
+        ? Array.from(panel.content.model.cells) : [];
+    cells.forEach((cell, index) => {
         if (cell.type !== 'code') return;
         for (let i = 0; i < cell.outputs.length; i++) {
             const output = cell.outputs.get(i).toJSON();
@@ -375,8 +378,15 @@ ERRORS_JS = """() => {
             }
         }
     });
-    const selectors = ['.kfanim-error', '.jupyter-widgets-error-widget'];
-    for (const selector of selectors) {
+    if (!app) {
+        const stderr = '[data-mime-type="application/vnd.jupyter.stderr"]';
+        document.querySelectorAll(stderr).forEach(node => {
+            if (/Traceback|Error/.test(node.textContent)) {
+                problems.push(`stderr: ${node.textContent.trim().slice(0, 500)}`);
+            }
+        });
+    }
+    for (const selector of ['.kfanim-error', '.jupyter-widgets-error-widget']) {
         document.querySelectorAll(selector).forEach(node => {
             problems.push(`${selector}: ${node.textContent.trim().slice(0, 300)}`);
         });

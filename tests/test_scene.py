@@ -1,0 +1,224 @@
+"""kfanim.scene: the backend choice, the off-screen viewer, and the scene helpers.
+
+Small render sizes keep these fast; a module-scoped viewer is shared where the tests only read.
+"""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+import pytest
+from PIL import Image
+from scipy.spatial.transform import Rotation
+
+import kfanim as kf
+from kfanim import scene
+
+SIZE = (160, 120)
+
+
+@pytest.fixture(scope="module")
+def mesh():
+    return kf.default_mesh()
+
+
+@pytest.fixture(scope="module")
+def viewer(mesh):
+    v = scene.Viewer(size=SIZE, backend_name="image")
+    v.poly = v.add_mesh(mesh)
+    v.look_at()
+    yield v
+    v.close()
+
+
+def png_pixels(data: bytes) -> np.ndarray:
+    return np.asarray(Image.open(io.BytesIO(data)).convert("RGB"))
+
+
+# -- which backend ----------------------------------------------------------------------------
+@pytest.mark.parametrize("value", ["image", "trame", " Trame "])
+def test_the_environment_variable_decides_first(monkeypatch, value):
+    monkeypatch.setenv("KFANIM_3D_BACKEND", value)
+    assert scene.backend() == value.strip().lower()
+
+
+def test_an_unknown_backend_name_is_refused(monkeypatch):
+    monkeypatch.setenv("KFANIM_3D_BACKEND", "vtkjs")
+    with pytest.raises(ValueError, match=r"KFANIM_3D_BACKEND must be one of 'image', 'trame'; "
+                                         r"got 'vtkjs'"):  # fmt: skip
+        scene.backend()
+
+
+def test_without_a_front_end_the_backend_is_image(monkeypatch):
+    monkeypatch.delenv("KFANIM_3D_BACKEND", raising=False)
+    monkeypatch.delenv("JPY_SESSION_NAME", raising=False)
+    assert not scene.live_frontend()
+    assert scene.backend() == "image"
+    monkeypatch.setattr(scene, "LIVE_DEFAULT", "trame")  # even if trame were the live default
+    assert scene.backend() == "image"
+
+
+def test_in_a_live_front_end_the_live_default_is_used(monkeypatch):
+    monkeypatch.delenv("KFANIM_3D_BACKEND", raising=False)
+    monkeypatch.setenv("JPY_SESSION_NAME", "lesson.ipynb")
+    assert scene.live_frontend()
+    assert scene.backend() == scene.LIVE_DEFAULT
+    monkeypatch.setattr(scene, "LIVE_DEFAULT", "trame")
+    assert scene.backend() == "trame"
+    monkeypatch.setattr(scene, "_trame_usable", lambda: False)
+    assert scene.backend() == "image"
+
+
+def test_behind_jupyterhub_the_trame_url_goes_through_the_proxy(monkeypatch):
+    pv = scene.pv
+    monkeypatch.setenv("JUPYTERHUB_SERVICE_PREFIX", "/user/student/")
+    monkeypatch.setattr(pv.global_theme.trame, "server_proxy_enabled", False)
+    monkeypatch.setattr(pv.global_theme.trame, "server_proxy_prefix", None)
+    scene._configure_trame_proxy()
+    assert pv.global_theme.trame.server_proxy_enabled
+    assert pv.global_theme.trame.server_proxy_prefix == "/user/student/proxy/"
+
+
+# -- the viewer -------------------------------------------------------------------------------
+def test_viewer_renders_off_screen_into_an_image_widget(viewer):
+    import ipywidgets
+
+    viewer.render()
+    pixels = viewer.pixels()
+    assert pixels.shape == (SIZE[1], SIZE[0], 3) and pixels.dtype == np.uint8
+    assert (pixels < 200).any(), "the mesh must be visible on the white background"
+    assert isinstance(viewer.widget, ipywidgets.Image)
+    assert viewer.widget.format == "jpeg" and viewer.widget.value[:2] == b"\xff\xd8"
+    png = viewer.screenshot()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    assert np.array_equal(png_pixels(png), pixels)
+
+
+def test_an_unknown_backend_name_for_one_viewer_is_refused():
+    with pytest.raises(ValueError, match=r"backend_name must be one of 'image', 'trame'"):
+        scene.Viewer(size=SIZE, backend_name="gl")
+
+
+def test_set_points_moves_the_same_polydata_in_place_and_changes_the_picture(viewer, mesh):
+    poly = viewer.poly
+    vtk_points = poly.GetPoints().GetData()
+    viewer.set_points(poly, mesh.vertices)
+    viewer.render()
+    before = viewer.pixels().copy()
+    turned = Rotation.from_euler("YXZ", [70.0, 30.0, 20.0], degrees=True).as_matrix()
+    viewer.set_points(poly, mesh.transformed(turned, (0.1, 0.0, 0.0)))
+    viewer.render()
+    assert poly is viewer.poly and poly.GetPoints().GetData() is vtk_points
+    assert np.allclose(poly.points, mesh.vertices @ turned.T + [0.1, 0.0, 0.0])
+    assert np.array_equal(mesh.vertices, kf.default_mesh().vertices)  # the original is kept
+    changed = np.abs(viewer.pixels().astype(int) - before).max(axis=2) > 30
+    assert changed.mean() > 0.01, "the picture must change when the pose changes"
+
+
+def test_hidden_meshes_are_not_drawn(mesh):
+    v = scene.Viewer(size=SIZE, backend_name="image")
+    poly = v.add_mesh(mesh)
+    v.look_at()
+    v.render()
+    assert (v.pixels() < 200).any()
+    v.set_visible(poly, False)
+    v.render()
+    assert (v.pixels() > 250).all()
+    v.close()
+
+
+def test_mouse_drag_turns_the_camera_wheel_zooms_and_double_click_resets(mesh):
+    v = scene.Viewer(size=SIZE, backend_name="image")
+    v.add_mesh(mesh)
+    v.look_at()
+    start = np.array(v.plotter.camera.position)
+    v.handle_mouse({"type": "mousedown", "relativeX": 50, "relativeY": 50})
+    v.handle_mouse({"type": "mousemove", "relativeX": 90, "relativeY": 60, "buttons": 1})
+    v.handle_mouse({"type": "mouseup", "relativeX": 90, "relativeY": 60})
+    moved = np.array(v.plotter.camera.position)
+    assert not np.allclose(moved, start)
+    assert np.linalg.norm(moved) == pytest.approx(np.linalg.norm(start), rel=1e-6)  # an orbit
+    v.handle_mouse({"type": "mousemove", "relativeX": 10, "relativeY": 10, "buttons": 1})
+    assert np.allclose(v.plotter.camera.position, moved)  # no drag without a button press
+    angle = v.plotter.camera.view_angle
+    v.handle_mouse({"type": "wheel", "deltaY": -100, "relativeX": 5, "relativeY": 5})
+    assert v.plotter.camera.view_angle < angle
+    v.handle_mouse({"type": "dblclick", "relativeX": 5, "relativeY": 5})
+    assert np.allclose(v.plotter.camera.position, start)
+    v._on_mouse({"type": "mousemove", "relativeX": "not a number"})  # never raises
+    v.close()
+
+
+def test_subplots_get_their_own_camera_and_mouse_turns_only_one(mesh):
+    v = scene.Viewer(size=(2 * SIZE[0], SIZE[1]), shape=(1, 2), backend_name="image")
+    for index in range(2):
+        v.subplot(index)
+        v.add_mesh(mesh)
+        v.add_title(f"view {index}")
+    v.look_at()
+    left, right = (np.array(r.camera.position) for r in v.plotter.renderers)
+    v.handle_mouse({"type": "mousedown", "relativeX": 250, "relativeY": 50})
+    v.handle_mouse({"type": "mousemove", "relativeX": 290, "relativeY": 50, "buttons": 1})
+    assert np.allclose(v.plotter.renderers[0].camera.position, left)
+    assert not np.allclose(v.plotter.renderers[1].camera.position, right)
+    v.close()
+
+
+# -- helpers ----------------------------------------------------------------------------------
+def test_object_axes_point_along_the_columns_of_the_matrix():
+    v = scene.Viewer(size=SIZE, backend_name="image")
+    axes = v.add_object_axes(length=0.5)
+    sheared = 0.5 * (np.eye(3) + np.array([[0, 1, 0], [0, 0, 1], [1, 0, 0]]))
+    origin = np.array([0.2, -0.1, 0.3])
+    axes.update(sheared, origin)
+    for k, arrow in enumerate(axes.arrows):
+        column = sheared[:, k]
+        offsets = np.asarray(arrow.points) - origin
+        along = offsets @ (column / np.linalg.norm(column))
+        assert along.max() == pytest.approx(0.5 * np.linalg.norm(column), rel=1e-6)
+        assert along.min() == pytest.approx(0.0, abs=1e-6)
+        across = offsets - np.outer(along, column / np.linalg.norm(column))
+        assert np.linalg.norm(across, axis=1).max() < 0.05  # thin, and as thin as before
+    axes.update(np.zeros((3, 3)))  # a zero column collapses the arrow, no error
+    v.close()
+
+
+@pytest.mark.parametrize("order", ["yxz", "xyz", "zxz"])
+def test_gimbal_rings_turn_nested_like_intrinsic_euler_angles(order):
+    v = scene.Viewer(size=SIZE, backend_name="image")
+    rig = v.add_gimbal_rig(order)
+    angles = np.radians([40.0, -25.0, 70.0])
+    rig.update(angles)
+    for depth in range(3):
+        partial = np.where(np.arange(3) <= depth, angles, 0.0)
+        expected = Rotation.from_euler(order.upper(), partial).as_matrix()
+        assert np.allclose(rig.matrices[depth], expected, atol=1e-12)
+        assert np.allclose(rig.rings[depth].points, rig.templates[depth] @ expected.T)
+    v.close()
+
+
+def test_at_pitch_90_the_outer_and_inner_ring_axes_line_up():
+    v = scene.Viewer(size=SIZE, backend_name="image")
+    rig = v.add_gimbal_rig("yxz")
+    rig.update(np.radians([30.0, 90.0, -50.0]))
+    outer_axis = rig.matrices[0][:, 1]  # yaw turns about y
+    inner_axis = rig.matrices[2][:, 2]  # roll turns about the inner ring's own z
+    assert abs(outer_axis @ inner_axis) == pytest.approx(1.0)
+    v.close()
+
+
+def test_gimbal_rig_refuses_an_order_with_a_repeated_axis():
+    v = scene.Viewer(size=SIZE, backend_name="image")
+    with pytest.raises(ValueError, match=r"order 'xxy' turns about the x axis twice"):
+        v.add_gimbal_rig("xxy")
+    v.close()
+
+
+def test_pose_strip_is_one_png_with_one_view_per_matrix():
+    matrices = Rotation.from_euler("xyz", [[0, 0, 0], [10, 0, 0], [10, 45, 0]], degrees=True)
+    picture = scene.pose_strip(matrices.as_matrix(), ["a", "b", "c"], size=(100, 90))
+    pixels = png_pixels(picture.data)
+    assert pixels.shape == (90, 300, 3)
+    thirds = [pixels[:, i * 100 : (i + 1) * 100] for i in range(3)]
+    assert not np.array_equal(thirds[0], thirds[1])

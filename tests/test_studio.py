@@ -1,0 +1,429 @@
+"""The Keyframe Studio without a browser: widgets driven from Python, mouse events synthesized.
+
+Every edit checks the data (the immutable Animation) and what is drawn; every invalid edit or
+input checks the message and that the studio's animation is the same object as before.
+"""
+
+from __future__ import annotations
+
+import base64
+import datetime
+import json
+import re
+
+import imageio.v3 as iio
+import numpy as np
+import pytest
+from matplotlib.backend_bases import MouseEvent
+
+import kfanim as kf
+from kfanim import studio as st
+
+
+def posed(mesh, pose):
+    """The oracle: x -> A x + t written out with numpy (A, t from the 4x4 pose)."""
+    return np.asarray(mesh.vertices) @ pose[:3, :3].T + pose[:3, 3]
+
+
+@pytest.fixture
+def studio():
+    app = st.Studio()
+    yield app
+    app.viewer.close()
+
+
+def short_animation(fps=8.0, duration=1.0):
+    position = kf.Track("position", [0.0, duration / 2, duration],
+                        [[0, 0, 0], [0.5, 0.3, 0], [1, 0, 0]], interpolation="linear")  # fmt: skip
+    orientation = kf.Track("orientation", [0.0, duration], [[0, 0, 0], [0, 1.0, 0]])
+    return kf.Animation([position, orientation], fps=fps, name="short")
+
+
+def upload(widget, data: bytes, name: str) -> None:
+    """What the browser does: set the FileUpload's value (one file)."""
+    widget.value = (
+        {
+            "name": name,
+            "type": "application/octet-stream",
+            "size": len(data),
+            "content": memoryview(data),
+            "last_modified": datetime.datetime(2024, 1, 1, tzinfo=datetime.timezone.utc),
+        },
+    )
+
+
+def image_bytes(app) -> bytes:
+    return bytes(app.viewer.widget.value)
+
+
+# -- opening ---------------------------------------------------------------------------------
+def test_opens_offline_on_the_bundled_animation_and_mesh(studio):
+    assert studio.animation == kf.default_animation()
+    assert studio.mesh.vertices.shape == kf.default_mesh().vertices.shape
+    assert studio.last_error is None
+    fps = studio.animation.fps
+    assert studio.play.interval == round(1000 / fps)
+    assert studio.play.max == studio.frame.max == round(studio.animation.duration * fps)
+    assert list(studio.track_chooser.options) == list(studio.animation.tracks)
+    assert studio.track_name == "position"
+    assert studio.viewer.widget in studio.view.children[0].children[0].children
+    np.testing.assert_allclose(studio.body.points, posed(studio.mesh, studio.animation.pose(0.0)))
+    assert studio.snapshot_png().startswith(b"\x89PNG")
+    assert "Keyframe Studio" in repr(studio)
+
+
+def test_studio_rejects_what_is_not_an_animation_or_mesh():
+    with pytest.raises(TypeError, match="animation must be a kfanim Animation; got dict"):
+        st.Studio(animation={})
+    with pytest.raises(TypeError, match="mesh must be a kfanim Mesh; got str"):
+        st.Studio(mesh="plane.obj")
+
+
+# -- scrub and play -------------------------------------------------------------------------
+def test_scrubbing_poses_the_mesh_and_moves_both_cursors(studio):
+    before = image_bytes(studio)
+    studio.frame.value = 60
+    assert studio.time == pytest.approx(60 / studio.animation.fps)
+    np.testing.assert_allclose(
+        studio.body.points, posed(studio.mesh, studio.animation.pose(studio.time)), atol=1e-12
+    )
+    for cursor in (studio.timeline_cursor, studio.graph_cursor):
+        assert cursor.get_xdata()[0] == pytest.approx(studio.time)
+    assert image_bytes(studio) != before
+    assert "t =  2.00 s" in studio.clock.value
+
+
+def test_play_drives_the_slider_and_the_picture(studio):
+    before = image_bytes(studio)
+    for value in (15, 30, 45):
+        studio.play.value = value
+    assert studio.frame.value == 45
+    assert studio.time == pytest.approx(1.5)
+    assert image_bytes(studio) != before
+    assert studio.last_error is None
+
+
+def test_clicking_the_timeline_sets_the_time_on_a_frame(studio):
+    press(studio, studio.timeline_ax, 2.91, 2.5)  # between two rows: no key there
+    assert studio.time == pytest.approx(round(2.91 * 30) / 30)
+    assert studio.frame.value == round(2.91 * 30)
+    assert studio.selected is None
+
+
+# -- editing keys ------------------------------------------------------------------------------
+def test_add_key_keys_the_chosen_track_at_the_current_time(studio):
+    original = studio.animation
+    studio.frame.value = 117  # 3.9 s, between two position keys
+    value = original["position"](3.9)
+    studio.add_button.click()
+    track = studio.animation["position"]
+    assert len(track) == len(original["position"]) + 1
+    index = int(np.argmin(np.abs(track.times - 3.9)))
+    assert track.times[index] == pytest.approx(3.9)
+    np.testing.assert_allclose(track.values[index], value)
+    assert studio.selected == ("position", index)
+    assert studio.key_time.value == pytest.approx(3.9)
+    assert [f.value for f in studio.key_fields[:3]] == pytest.approx(list(value), abs=1e-6)
+    assert original == kf.default_animation()  # the old animation is untouched
+    x, y = studio.timeline_keys.get_data()
+    assert len(x) == sum(len(t) for t in studio.animation.tracks.values())
+
+
+def test_delete_key_removes_the_selected_key(studio):
+    times = studio.animation["throttle"].times
+    studio.select_key("throttle", 2)
+    assert studio.track_name == "throttle"
+    studio.delete_button.click()
+    assert list(studio.animation["throttle"].times) == list(np.delete(times, 2))
+    assert studio.selected is None
+    assert studio.delete_button.disabled
+
+
+def test_interpolation_chooser_changes_the_track_and_its_curve(studio):
+    studio.track_chooser.value = "orientation"
+    assert tuple(studio.interpolation_chooser.options) == kf.Track.INTERPOLATIONS["orientation"]
+    assert studio.interpolation_chooser.value == "slerp"
+    before = studio.curve_lines[0].get_ydata().copy()
+    studio.interpolation_chooser.value = "euler-lerp"
+    assert studio.animation["orientation"].interpolation == "euler-lerp"
+    assert not np.allclose(studio.curve_lines[0].get_ydata(), before)
+    expected = np.degrees(studio.animation["orientation"](studio.curve_lines[0].get_xdata()))
+    np.testing.assert_allclose(studio.curve_lines[0].get_ydata(), expected[:, 0])
+    assert "euler-lerp" in studio.graph_ax.get_title(loc="left")
+
+
+def test_key_fields_show_degrees_and_write_radians(studio):
+    studio.select_key("orientation", 5)
+    track = studio.animation["orientation"]
+    assert studio.key_fields[1].value == pytest.approx(np.degrees(track.values[5, 1]), abs=1e-6)
+    assert studio.key_fields[0].description == "about y"  # the bundled order is "yxz"
+    studio.key_fields[0].value = 30.0
+    new = studio.animation["orientation"]
+    assert new.values[5, 0] == pytest.approx(np.radians(30.0))
+    np.testing.assert_array_equal(new.values[5, 1:], track.values[5, 1:])
+    np.testing.assert_array_equal(np.delete(new.values, 5, 0), np.delete(track.values, 5, 0))
+
+
+def test_key_time_field_moves_the_key(studio):
+    studio.select_key("throttle", 1)
+    old = studio.animation["throttle"]
+    new_time = (old.times[1] + old.times[2]) / 2
+    studio.key_time.value = new_time
+    assert studio.animation["throttle"].times[1] == pytest.approx(new_time)
+    np.testing.assert_array_equal(studio.animation["throttle"].values, old.values)
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (lambda s, t: setattr(s.key_time, "value", float(t.times[3])),
+         r"track 'position': time = .* is the time of key 3 .*two keys cannot share a time"),
+        (lambda s, t: setattr(s.key_time, "value", -1.0),
+         r"must be one finite number >= 0 \(seconds\); got -1.0"),
+        (lambda s, t: setattr(s.key_fields[0], "value", float("nan")), r"is not finite"),
+    ],
+    ids=["time-of-another-key", "negative-time", "nan-value"],
+)  # fmt: skip
+def test_an_invalid_edit_shows_its_message_and_keeps_the_animation(studio, edit, message):
+    studio.select_key("position", 2)
+    before = studio.animation
+    track = before["position"]
+    edit(studio, track)
+    assert re.search(message, studio.last_error), studio.last_error
+    assert studio.animation is before
+    assert "kfanim-error" in studio.status.value
+    assert studio.key_time.value == pytest.approx(track.times[2])  # the fields show the data
+    assert studio.key_fields[0].value == pytest.approx(track.values[2, 0])
+
+
+def test_delete_without_selection_or_last_key_is_refused():
+    single = kf.Animation([kf.Track("position", [0.0], [[0.0, 0.0, 0.0]])], name="still")
+    app = st.Studio(animation=single)
+    try:
+        app._on_delete(None)
+        assert "select a key first" in app.last_error
+        app.select_key("position", 0)
+        app.delete_button.click()
+        assert "cannot delete key 0: a track needs at least one key" in app.last_error
+        assert app.animation is single
+    finally:
+        app.viewer.close()
+
+
+def test_an_interpolation_that_cannot_be_built_keeps_the_old_one(studio):
+    studio.select_key("position", 0)
+    before = studio.animation
+    studio._on_interpolation({"new": "no-such-curve"})
+    assert "interpolation" in studio.last_error and "no-such-curve" in studio.last_error
+    assert studio.animation is before
+    assert studio.interpolation_chooser.value == before["position"].interpolation
+
+
+# -- dragging with the mouse ----------------------------------------------------------------
+def pixel(ax, x, y):
+    return ax.transData.transform((x, y))
+
+
+def press(app, ax, x, y, kind="button_press_event"):
+    canvas = app.figure.canvas
+    px, py = pixel(ax, x, y)
+    event = MouseEvent(kind, canvas, px, py, button=1)
+    canvas.callbacks.process(kind, event)
+
+
+def test_dragging_a_key_in_the_graph_editor_changes_its_time_and_value(studio):
+    studio.figure.canvas.draw()
+    track = studio.animation["position"]
+    t0, y0 = float(track.times[4]), float(track.values[4, 1])
+    press(studio, studio.graph_ax, t0, y0)
+    assert studio.selected == ("position", 4)
+    press(studio, studio.graph_ax, t0 + 0.1, y0 + 0.5, "motion_notify_event")
+    press(studio, studio.graph_ax, t0 + 0.1, y0 + 0.5, "button_release_event")
+    moved = studio.animation["position"]
+    assert moved.times[4] == pytest.approx(round((t0 + 0.1) * 30) / 30)
+    assert moved.values[4, 1] == pytest.approx(y0 + 0.5, abs=2e-3)
+    np.testing.assert_array_equal(moved.values[4, [0, 2]], track.values[4, [0, 2]])
+    assert studio.last_error is None
+    assert studio._drag is None
+
+
+def test_dragging_a_key_on_the_timeline_moves_it_in_time(studio):
+    studio.figure.canvas.draw()
+    throttle = studio.animation["throttle"]
+    row = list(studio.animation.tracks).index("throttle")
+    t0 = float(throttle.times[2])
+    press(studio, studio.timeline_ax, t0, row)
+    assert studio.selected == ("throttle", 2)
+    press(studio, studio.timeline_ax, t0 + 0.3, row, "motion_notify_event")
+    press(studio, studio.timeline_ax, t0 + 0.3, row, "button_release_event")
+    assert studio.animation["throttle"].times[2] == pytest.approx(round((t0 + 0.3) * 30) / 30)
+    np.testing.assert_array_equal(studio.animation["throttle"].values, throttle.values)
+
+
+# -- onion skin and path --------------------------------------------------------------------
+def test_ghosts_are_copies_of_the_mesh_at_the_chosen_times(studio):
+    studio.ghost_every.value = 1.0
+    times = st.ghost_times(studio.animation.duration, 1.0)
+    assert list(times) == [0, 1, 2, 3, 4, 5, 6]
+    n = studio.mesh.vertices.shape[0]
+    assert studio.ghosts.n_points == n * len(times)
+    expected = posed(studio.mesh, studio.animation.pose(3.0))
+    np.testing.assert_allclose(studio.ghosts.points[3 * n : 4 * n], expected, atol=1e-12)
+    studio.ghost_every.value = 0.0
+    assert studio.ghosts.n_points == 0
+
+
+def test_motion_path_follows_the_position_track(studio):
+    times = np.linspace(0, studio.animation.duration, studio.PATH_SAMPLES)
+    np.testing.assert_allclose(studio.path.points, studio.animation["position"](times))
+    studio.show_path.value = False
+    assert not studio.viewer._actors[id(studio.path)].visibility
+
+
+# -- load and save ---------------------------------------------------------------------------
+def default_dict():
+    return json.loads(json.dumps(kf.default_animation().to_dict()))
+
+
+def broken_files():
+    data = default_dict()
+    text = json.dumps(data)
+    cases = {"truncated.json": (text[: len(text) // 2].encode(), "invalid JSON")}
+    wrong = default_dict()
+    wrong["format"] = "blender-animation"
+    cases["format.json"] = (json.dumps(wrong).encode(), "format")
+    newer = default_dict()
+    newer["version"] = 2
+    cases["version.json"] = (json.dumps(newer).encode(), "version")
+    nan = default_dict()
+    nan["tracks"][0]["values"][1][0] = float("nan")
+    cases["nan.json"] = (json.dumps(nan).encode(), "values")
+    unknown = default_dict()
+    unknown["tracks"][0]["interpolation"] = "cubic-magic"
+    cases["interpolation.json"] = (json.dumps(unknown).encode(), "cubic-magic")
+    order = default_dict()
+    order["tracks"][0]["times"][2] = order["tracks"][0]["times"][1]
+    cases["times.json"] = (json.dumps(order).encode(), "increasing")
+    short = default_dict()
+    short["tracks"][0]["values"][3] = [1.0, 2.0]
+    cases["length.json"] = (json.dumps(short).encode(), "values")
+    extra = default_dict()
+    extra["colour"] = "red"
+    cases["extra.json"] = (json.dumps(extra).encode(), "colour")
+    cases["big.json"] = (b" " * (st.Studio.MAX_ANIMATION_BYTES + 1), "too large")
+    return cases
+
+
+@pytest.mark.parametrize("name", list(broken_files()))
+def test_a_bad_animation_upload_leaves_the_animation_unchanged(studio, name):
+    data, expected = broken_files()[name]
+    before = studio.animation
+    studio.frame.value = 30
+    upload(studio.animation_upload, data, name)
+    assert studio.last_error is not None and name in studio.last_error
+    assert expected in studio.last_error, studio.last_error
+    assert studio.animation is before
+    assert studio.animation_upload.value == ()  # ready for the next try
+    assert studio.frame.value == 30
+
+
+def test_a_good_upload_replaces_the_animation(studio):
+    new = short_animation(fps=24.0, duration=2.0)
+    upload(studio.animation_upload, json.dumps(new.to_dict()).encode(), "short.json")
+    assert studio.last_error is None, studio.last_error
+    assert studio.animation == new
+    assert studio.play.interval == round(1000 / 24)
+    assert studio.frame.max == 48
+    assert list(studio.track_chooser.options) == ["position", "orientation"]
+    assert "loaded short.json" in studio.status.value
+
+
+def test_the_download_link_holds_the_current_animation(studio):
+    studio.frame.value = 100
+    studio.add_button.click()
+    match = re.search(r'download="([^"]+)" href="data:application/json;base64,([^"]+)"',
+                      studio.download.value)  # fmt: skip
+    assert match and match.group(1) == "loop-the-loop.json"
+    saved = kf.loads_animation(base64.b64decode(match.group(2)), source="download")
+    assert saved == studio.animation
+
+
+def test_the_bundled_default_button_starts_over(studio):
+    studio.select_key("throttle", 1)
+    studio.delete_button.click()
+    assert studio.animation != kf.default_animation()
+    studio.default_button.click()
+    assert studio.animation == kf.default_animation()
+    assert studio.selected is None
+
+
+TETRAHEDRON_OBJ = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
+
+
+@pytest.mark.parametrize(
+    ("name", "data", "message"),
+    [
+        ("bad.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", r"bad\.obj"),
+        ("empty.stl", b"", r"empty\.stl"),
+        ("notes.txt", b"hello", r"notes\.txt: a mesh file must end in \.obj, \.ply, \.stl"),
+        ("huge.obj", b"#" * (st.Studio.MAX_MESH_BYTES + 1), r"huge\.obj: the file is too large"),
+    ],
+)
+def test_a_bad_mesh_upload_leaves_the_mesh_unchanged(studio, name, data, message):
+    mesh, points = studio.mesh, studio.body.points.copy()
+    upload(studio.mesh_upload, data, name)
+    assert studio.last_error is not None and re.search(message, studio.last_error), (
+        studio.last_error
+    )
+    assert "kfanim-studio-" not in studio.last_error  # no temporary path in the message
+    assert studio.mesh is mesh
+    np.testing.assert_array_equal(studio.body.points, points)
+    assert studio.mesh_upload.value == ()
+
+
+def test_a_good_mesh_upload_replaces_the_render_model(studio):
+    studio.frame.value = 45
+    upload(studio.mesh_upload, TETRAHEDRON_OBJ, "tetra.obj")
+    assert studio.last_error is None, studio.last_error
+    assert studio.mesh.vertices.shape == (4, 3)
+    np.testing.assert_allclose(studio.body.points, posed(studio.mesh, studio.animation.pose(1.5)))
+    studio.frame.value = 90
+    np.testing.assert_allclose(studio.body.points, posed(studio.mesh, studio.animation.pose(3.0)))
+
+
+def test_render_button_writes_a_gif_with_duration_times_fps_frames():
+    app = st.Studio(animation=short_animation(fps=8.0, duration=1.0))
+    try:
+        app.RENDER_SIZE = (64, 48)
+        app.render_button.click()
+        assert app.last_error is None, app.last_error
+        frames = iio.imread(app.last_render, index=None)
+        assert frames.shape[:3] == (8, 48, 64)
+        assert app.render_progress.value == app.render_progress.max == 8
+        assert 'href="data:image/gif;base64,' in app.render_link.value
+        assert not app.render_button.disabled
+    finally:
+        app.viewer.close()
+
+
+# -- the helpers the studio shows --------------------------------------------------------------
+def test_helpers():
+    animation = kf.default_animation()
+    expected = np.unique(np.concatenate([t.times for t in animation.tracks.values()]))
+    np.testing.assert_array_equal(st.key_times(animation), expected)
+    assert st.component_labels(animation["position"]) == ["x", "y", "z"]
+    assert st.component_labels(animation["scale"]) == ["s"]
+    assert st.component_labels(animation["throttle"]) == ["throttle"]
+    assert st.component_labels(animation["orientation"]) == ["about y", "about x", "about z"]
+    angles = np.array([0.1, -2.0, 3.0])
+    orientation = animation["orientation"]
+    np.testing.assert_allclose(st.to_display(orientation, angles), np.degrees(angles))
+    np.testing.assert_allclose(
+        st.from_display(orientation, st.to_display(orientation, angles)), angles
+    )
+    np.testing.assert_array_equal(st.to_display(animation["position"], angles), angles)
+    assert st.snap_time(0.51, 10) == pytest.approx(0.5)
+    assert st.snap_time(-0.2, 30) == 0.0
+    assert list(st.ghost_times(6.0, 0.0)) == []
+    assert len(st.ghost_times(6.0, 0.01, limit=16)) == 16
+    assert list(st.ghost_times(2.0, 0.5)) == [0, 0.5, 1.0, 1.5, 2.0]

@@ -1,0 +1,357 @@
+"""The explorers of lessons 05-09, driven without a browser.
+
+Each test sets controls the way a student would and checks the moved meshes against an
+independent oracle (scipy.spatial.transform) applied to the original vertices. One explorer of
+each kind is built per module (small render sizes) and shared.
+"""
+
+from __future__ import annotations
+
+import base64
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation, Slerp
+
+import kfanim as kf
+from kfanim.widgets import orientation as ow
+
+MESH = kf.default_mesh()
+SMALL = (160, 120)
+WIDE = (320, 110)
+
+
+def points(explorer, name: str) -> np.ndarray:
+    return np.asarray(explorer.meshes[name].points)
+
+
+def expect_pose(explorer, name: str, matrix, translation=(0.0, 0.0, 0.0), atol=1e-9):
+    expected = MESH.vertices @ np.asarray(matrix).T + np.asarray(translation)
+    assert np.allclose(points(explorer, name), expected, atol=atol), name
+
+
+def set_controls(explorer, **values):
+    with explorer.hold():
+        for name, value in values.items():
+            explorer.controls[name].value = value
+
+
+def degree_sliders(explorer):
+    return [c for c in explorer.controls.values() if getattr(c, "readout_format", "") == ".0f"]
+
+
+def check_bundle(explorer):
+    bundle = explorer._repr_mimebundle_()
+    assert "application/vnd.jupyter.widget-view+json" in bundle
+    assert bundle["text/plain"].startswith(f"<{type(explorer).__name__}: an interactive")
+    png = base64.b64decode(bundle["image/png"])
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def check_extremes(explorer):
+    for slider in degree_sliders(explorer):
+        start = slider.value
+        for value in (slider.min, slider.max, 90.0, -90.0):
+            slider.value = value
+            assert explorer.last_error is None, (slider.description, value, explorer.last_error)
+        slider.value = start
+
+
+# -- 05 ---------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def rigid():
+    return ow.rigid_transform_explorer(size=SMALL)
+
+
+def test_rigid_transform_moves_the_mesh_by_r_x_plus_t(rigid):
+    set_controls(rigid, angle1_0=30.0, angle1_1=-45.0, angle1_2=100.0, t1_x=0.5, t1_y=-0.2,
+                 t1_z=0.1, angle2_0=0.0, angle2_1=0.0, angle2_2=0.0, t2_x=0.0, t2_y=0.0,
+                 t2_z=0.0)  # fmt: skip
+    R1 = Rotation.from_euler("xyz", [30.0, -45.0, 100.0], degrees=True).as_matrix()
+    expect_pose(rigid, "mesh", R1, [0.5, -0.2, 0.1])
+    assert rigid.viewer._actors[id(rigid.meshes["first"])].visibility is False  # no second step
+    for k, arrow in enumerate(rigid.axes.arrows):  # the arrows are the columns of R
+        tip = np.asarray(arrow.points)[np.argmax(np.asarray(arrow.points) @ R1[:, k])]
+        assert np.allclose(tip, [0.5, -0.2, 0.1] + rigid.axes.length * R1[:, k], atol=1e-5)
+
+
+def test_two_rigid_transformations_compose_to_a_rigid_one(rigid):
+    set_controls(rigid, angle1_0=30.0, angle1_1=-45.0, angle1_2=100.0, t1_x=0.5, t1_y=-0.2,
+                 t1_z=0.1, angle2_0=-60.0, angle2_1=20.0, angle2_2=5.0, t2_x=0.0, t2_y=0.3,
+                 t2_z=-0.4)  # fmt: skip
+    first = Rotation.from_euler("xyz", [30.0, -45.0, 100.0], degrees=True)
+    second = Rotation.from_euler("xyz", [-60.0, 20.0, 5.0], degrees=True)
+    t1, t2 = np.array([0.5, -0.2, 0.1]), np.array([0.0, 0.3, -0.4])
+    expected = second.apply(first.apply(np.array(MESH.vertices)) + t1) + t2  # x -> R2 (R1 x + t1) + t2
+    assert np.allclose(points(rigid, "mesh"), expected, atol=1e-9)
+    expect_pose(rigid, "first", first.as_matrix(), t1)
+    assert rigid.viewer._actors[id(rigid.meshes["first"])].visibility is True
+    assert "det R = 1.000000" in rigid.readout.value
+    assert "||R<sup>T</sup>R &minus; I|| = 0.000000" in rigid.readout.value
+
+
+def test_rigid_explorer_extremes_and_bundle(rigid):
+    check_extremes(rigid)
+    check_bundle(rigid)
+
+
+# -- 06 ---------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def lerp():
+    return ow.matrix_lerp_explorer(size=(3 * SMALL[0], SMALL[1]))
+
+
+PERMUTATION = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
+
+
+def test_lerped_matrix_shrinks_and_shears_the_mesh(lerp):
+    set_controls(lerp, keys=list(lerp.presets)[0], u=0.5)
+    half = 0.5 * (np.eye(3) + PERMUTATION)  # the lesson's example
+    expect_pose(lerp, "lerp", half)
+    assert "det = 0.250" in lerp.readout.value  # det((I + P) / 2) = 1/4
+    nearest = Rotation.from_matrix(half).as_matrix()  # scipy: the nearest rotation
+    expect_pose(lerp, "svd", nearest)
+    cross = lerp.matrices()["cross"]
+    assert np.allclose(cross @ cross.T, np.eye(3)) and np.linalg.det(cross) == pytest.approx(1)
+    assert np.allclose(np.cross(cross[:, 0], half[:, 0]), 0.0)  # "cross" keeps a's direction
+    expect_pose(lerp, "cross", cross)
+
+
+def test_lerp_plot_shows_determinant_lengths_and_angles_with_a_cursor(lerp):
+    set_controls(lerp, keys=list(lerp.presets)[1], u=0.25)
+    u = np.linspace(0.0, 1.0, ow.SAMPLES)
+    R2 = Rotation.from_euler("y", 90.0, degrees=True).as_matrix()
+    lerped = (1.0 - u)[:, None, None] * np.eye(3) + u[:, None, None] * R2
+    assert np.allclose(lerp.lines["det"].get_ydata(), np.linalg.det(lerped))
+    assert np.allclose(lerp.lines["a"].get_ydata(), np.linalg.norm(lerped[:, :, 0], axis=1))
+    a, b = lerped[:, :, 0], lerped[:, :, 1]
+    cosine = np.einsum("ij,ij->i", a, b) / np.linalg.norm(a, axis=1) / np.linalg.norm(b, axis=1)
+    assert np.allclose(lerp.lines["ab"].get_ydata(), np.degrees(np.arccos(cosine)))
+    assert list(lerp.cursors[0].get_xdata()) == [0.25, 0.25]
+    expect_pose(lerp, "lerp", 0.75 * np.eye(3) + 0.25 * R2)
+
+
+def test_a_singular_lerp_shows_a_message_and_never_raises(lerp):
+    singular = next(name for name in lerp.presets if "180" in name)
+    set_controls(lerp, keys=singular, u=0.5)
+    assert lerp.last_error is not None and "cannot be re-orthonormalized" in lerp.last_error
+    assert lerp.viewer._actors[id(lerp.meshes["svd"])].visibility is False
+    expect_pose(lerp, "lerp", np.diag([0.0, 1.0, 0.0]))  # the mesh collapses onto the y axis
+    lerp.controls["u"].value = 0.3
+    assert lerp.last_error is None
+    assert lerp.viewer._actors[id(lerp.meshes["svd"])].visibility is True
+    for value in (0.0, 1.0):
+        lerp.controls["u"].value = value
+        assert lerp.last_error is None
+    check_bundle(lerp)
+
+
+def test_your_own_keys_come_first_and_must_be_rotations():
+    R2 = Rotation.from_euler("z", 60, degrees=True).as_matrix()
+    explorer = ow.matrix_lerp_explorer(np.eye(3), R2, u=1.0, size=(3 * 80, 60))
+    assert explorer.controls["keys"].value == "your keys"
+    expect_pose(explorer, "lerp", R2)
+    with pytest.raises(ValueError, match="R must be a rotation"):
+        ow.matrix_lerp_explorer(np.eye(3), 2 * np.eye(3), size=(3 * 80, 60))
+
+
+# -- 07 ---------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def angles():
+    return ow.angles_explorer(size=SMALL)
+
+
+def test_the_lessons_example_step_by_step(angles):
+    set_controls(angles, order="xyz", convention="fixed", angle0=10.0, angle1=45.0, angle2=90.0)
+    steps = [[0, 0, 0], [10, 0, 0], [10, 45, 0], [10, 45, 90]]
+    for step, partial in enumerate(steps):
+        angles.controls["step"].value = step
+        expected = Rotation.from_euler("xyz", partial, degrees=True).as_matrix()  # extrinsic
+        expect_pose(angles, "mesh", expected)
+    assert "R<sub>z</sub>(γ) R<sub>y</sub>(β) R<sub>x</sub>(α)" in angles.readout.value
+    angles.controls["step"].value = 2  # the second turn is about the world y axis
+    assert np.allclose(np.abs(np.asarray(angles.meshes["axis"].points)[:, 1]), 1.25)
+
+
+@pytest.mark.parametrize("order", kf.AXIS_ORDERS)
+def test_every_order_and_both_conventions_match_scipy(angles, order):
+    values = [25.0, -70.0, 130.0]
+    for convention, scipy_order in (("fixed", order), ("euler", order.upper())):
+        set_controls(angles, order=order, convention=convention, angle0=values[0],
+                     angle1=values[1], angle2=values[2], step=3)  # fmt: skip
+        expected = Rotation.from_euler(scipy_order, values, degrees=True).as_matrix()
+        expect_pose(angles, "mesh", expected)
+
+
+def test_euler_steps_turn_about_the_moved_axes(angles):
+    set_controls(angles, order="yxz", convention="euler", angle0=40.0, angle1=30.0,
+                 angle2=60.0, step=2)  # fmt: skip
+    yawed = Rotation.from_euler("Y", 40.0, degrees=True).as_matrix()
+    assert np.allclose(angles.step_axis(2), yawed[:, 0])  # pitch about the yawed x axis
+    line = np.asarray(angles.meshes["axis"].points)
+    assert np.allclose(line[1] / np.linalg.norm(line[1]), yawed[:, 0], atol=1e-6)
+    assert "R<sub>y</sub>(α) R<sub>x</sub>(β)" in angles.readout.value
+
+
+def test_a_repeated_axis_order_is_refused_with_the_reason():
+    with pytest.raises(ValueError, match=r"order 'xxy' turns about the x axis twice in a row"):
+        ow.angles_explorer(order="xxy", size=SMALL)
+
+
+def test_angles_explorer_extremes_and_bundle(angles):
+    angles.controls["step"].value = 3
+    check_extremes(angles)
+    check_bundle(angles)
+
+
+def test_fixed_xyz_equals_euler_zyx_on_the_mesh():
+    explorer = ow.fixed_euler_explorer(size=WIDE)
+    for order in ("xyz", "zxz", "yzx"):
+        set_controls(explorer, order=order, angle0=10.0, angle1=45.0, angle2=90.0)
+        expected = Rotation.from_euler(order, [10.0, 45.0, 90.0], degrees=True).as_matrix()
+        expect_pose(explorer, "fixed", expected)
+        expect_pose(explorer, "euler", expected)
+        assert np.allclose(points(explorer, "fixed"), points(explorer, "euler"), atol=1e-12)
+    check_extremes(explorer)
+    check_bundle(explorer)
+
+
+# -- 08 ---------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def gimbal():
+    return ow.gimbal_explorer(size=SMALL)
+
+
+def test_gimbal_mesh_follows_yaw_pitch_roll(gimbal):
+    set_controls(gimbal, angle0=30.0, angle1=20.0, angle2=-40.0)
+    expected = Rotation.from_euler("YXZ", [30.0, 20.0, -40.0], degrees=True)
+    expect_pose(gimbal, "mesh", expected.as_matrix())
+    assert np.allclose(gimbal.rig.matrices[2], expected.as_matrix())
+
+
+def test_the_gauge_shows_the_core_measure(gimbal):
+    for pitch in (0.0, 20.0, 60.0, 89.0, 90.0):
+        gimbal.controls["angle1"].value = pitch
+        measure = float(kf.gimbal_lock_measure(gimbal.angles(), "yxz", kind="euler"))
+        assert gimbal.gauge.value == pytest.approx(1.0 - measure)
+    assert gimbal.gauge.value == pytest.approx(1.0) and gimbal.gauge.bar_style == "danger"
+
+
+def test_at_pitch_90_yaw_and_roll_make_the_same_motion(gimbal):
+    set_controls(gimbal, angle0=25.0, angle1=0.0, angle2=10.0)
+    assert gimbal.measures()["axes_angle"] == pytest.approx(90.0)
+    gimbal.controls["lock"].click()
+    assert gimbal.controls["angle1"].value == 90.0
+    found = gimbal.measures()
+    assert found["axes_angle"] == pytest.approx(0.0, abs=1e-6)
+    assert found["nudge_gap"] == pytest.approx(0.0, abs=1e-6)
+    assert "<b>locked:</b>" in gimbal.readout.value
+    # measured independently: yaw +10 degrees ends where roll -10 degrees ends
+    yawed = Rotation.from_euler("YXZ", [35.0, 90.0, 10.0], degrees=True)
+    rolled = Rotation.from_euler("YXZ", [25.0, 90.0, 0.0], degrees=True)
+    assert (yawed.inv() * rolled).magnitude() == pytest.approx(0.0, abs=1e-7)
+
+
+def test_gimbal_extremes_never_raise_and_bundle(gimbal):
+    check_extremes(gimbal)
+    set_controls(gimbal, angle0=180.0, angle1=90.0, angle2=-180.0)
+    assert gimbal.last_error is None
+    check_bundle(gimbal)
+
+
+@pytest.fixture(scope="module")
+def euler_lerp():
+    return ow.euler_interpolation_explorer(size=WIDE)
+
+
+def scipy_paths(start, end, u, order="yxz"):
+    """The Euler-angle lerp and the slerp between two keys, by scipy."""
+    lerped = Rotation.from_euler(order.upper(), (1 - u) * np.asarray(start) + u * np.asarray(end))
+    keys = Rotation.from_euler(order.upper(), np.stack([start, end]))
+    return lerped.as_matrix(), Slerp([0.0, 1.0], keys)(u).as_matrix()
+
+
+@pytest.mark.parametrize("preset", range(4))
+def test_euler_lerp_and_slerp_on_the_same_keys(euler_lerp, preset):
+    name = list(euler_lerp.presets)[preset]
+    for u in (0.0, 0.3, 1.0):
+        set_controls(euler_lerp, keys=name, u=u)
+        start, end = euler_lerp.presets[name]
+        lerped, slerped = scipy_paths(start, end, u)
+        expect_pose(euler_lerp, "euler-lerp", lerped)
+        expect_pose(euler_lerp, "slerp", slerped)
+    assert euler_lerp.last_error is None
+
+
+def test_the_flip_turns_the_long_way_round(euler_lerp):
+    set_controls(euler_lerp, keys=list(euler_lerp.presets)[0], u=0.5)
+    text = euler_lerp.readout.value
+    assert "the two orientations are 10.0&deg; apart" in text
+    turned = float(text.split("Euler-angle lerp ")[1].split("&deg;")[0])
+    assert turned > 150.0  # about 196 degrees of tumbling between keys 10 degrees apart
+    nose_path = np.asarray(euler_lerp.paths["slerp"].points)
+    start, end = euler_lerp.presets[list(euler_lerp.presets)[0]]
+    _, slerped = scipy_paths(start, end, np.linspace(0, 1, ow.SAMPLES))
+    assert np.allclose(nose_path, slerped @ ow._nose(MESH), atol=1e-6)
+    check_bundle(euler_lerp)
+
+
+# -- 09 ---------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def compare():
+    return ow.interpolation_comparison_explorer(size=(4 * 80, 80))
+
+
+def test_four_interpolations_of_the_same_keys(compare):
+    name = list(compare.presets)[0]
+    set_controls(compare, keys=name, u=0.4)
+    start, end = compare.presets[name]
+    keys = Rotation.from_euler("YXZ", np.stack([start, end])).as_matrix()
+    lerped = 0.6 * keys[0] + 0.4 * keys[1]
+    expect_pose(compare, "matrix-lerp", lerped)
+    repaired = kf.reorthonormalize(lerped, "cross")
+    expect_pose(compare, "matrix-lerp-reortho", repaired)
+    euler, slerped = scipy_paths(start, end, 0.4)
+    expect_pose(compare, "euler-lerp", euler)
+    expect_pose(compare, "slerp", slerped)
+
+
+def test_angular_speed_is_constant_only_for_slerp(compare):
+    name = list(compare.presets)[0]
+    set_controls(compare, keys=name, u=0.5)
+    start, end = compare.presets[name]
+    keys = Rotation.from_euler("YXZ", np.stack([start, end]))
+    total = np.degrees((keys[0].inv() * keys[1]).magnitude())
+    slerp_speed = compare.lines["slerp"].get_ydata()
+    assert np.allclose(slerp_speed, total, rtol=1e-6)
+    for method in ("matrix-lerp", "matrix-lerp-reortho", "euler-lerp"):
+        speed = compare.lines[method].get_ydata()
+        assert np.ptp(speed) > 10.0, method
+    assert list(compare.cursor.get_xdata()) == [0.5, 0.5]
+
+
+def test_comparison_presets_extremes_and_bundle(compare):
+    for name in compare.presets:
+        for u in (0.0, 0.5, 1.0):
+            set_controls(compare, keys=name, u=u)
+            assert compare.last_error is None, (name, u, compare.last_error)
+    check_bundle(compare)
+
+
+def test_orientation_path_is_the_keyframes_track():
+    start, end = np.radians([10.0, 20.0, 30.0]), np.radians([-50.0, 60.0, 10.0])
+    u = np.linspace(0.0, 1.0, 7)
+    for method in ow.ORIENTATION_METHODS.values():
+        track = kf.Track("o", [0.0, 1.0], [start, end], interpolation=method, kind="orientation",
+                         options={"order": "yxz", "convention": "euler"})  # fmt: skip
+        assert np.allclose(ow.orientation_path(start, end, u, method), track.matrices(u))
+
+
+def test_callbacks_never_raise_into_the_notebook(gimbal, monkeypatch):
+    def broken(angles, order, kind):
+        raise ValueError("angles must be finite; angles[0] = nan")
+
+    monkeypatch.setattr(kf.rotations, "gimbal_lock_measure", broken)
+    gimbal.controls["angle0"].value = 12.0
+    assert "angles must be finite" in gimbal.last_error
+    assert "kfanim-error" in gimbal.status.value
