@@ -49,10 +49,16 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("out", metavar="OUT", help="output file, .gif or .mp4")
     render.add_argument("--animation", metavar="FILE", help="animation JSON (kfanim-animation)")
     render.add_argument("--mesh", metavar="FILE", help="mesh file: .obj, .ply or .stl")
-    render.add_argument("--fps", type=_fps, metavar="N", help="frames per second "
-                        "(default: the animation's)")  # fmt: skip
-    render.add_argument("--size", type=_size, default=(640, 480), metavar="WxH",
-                        help="picture size in pixels (default 640x480)")  # fmt: skip
+    render.add_argument(
+        "--fps", type=_fps, metavar="N", help="frames per second (default: the animation's)"
+    )
+    render.add_argument(
+        "--size",
+        type=_size,
+        default=(640, 480),
+        metavar="WxH",
+        help="picture size in pixels (default 640x480)",
+    )
     return parser
 
 
@@ -84,7 +90,9 @@ def _render(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         choices = " or ".join(FORMATS)
         parser.error(f"OUT must end in {choices}; got {args.out!r}")
     try:
-        animation = default_animation() if args.animation is None else load_animation(args.animation)
+        animation = (
+            default_animation() if args.animation is None else load_animation(args.animation)
+        )
         mesh = default_mesh() if args.mesh is None else load_mesh(args.mesh)
     except (ValueError, OSError) as exc:  # KeyframeError is a ValueError; messages name the file
         print(f"kfanim render: error: {exc}", file=sys.stderr)

@@ -283,13 +283,18 @@ def fit_limits(
     y: ArrayLike | None = None,
     margin: float = 0.12,
     shrink: float = 0.2,
+    headroom: float = 0.4,
 ) -> bool:
     """Change the axis limits only when the data leave them (or fill less than ``shrink``).
 
     Returns True when a limit changed: the caller then needs a full redraw; otherwise a blit
-    is enough. New limits get ``margin`` of the data span as head room, so a drag that goes on
-    in the same direction does not redraw on every mouse move.
+    is enough. The first call on an axes fits the data with ``margin``; later, a side the data
+    cross moves out by ``margin + headroom`` of the data span, so a drag that goes on in the
+    same direction does not redraw on every mouse move, and data that shrink to less than
+    ``shrink`` of the view are fitted again.
     """
+    first = not getattr(ax, "_kfanim_fitted", False)
+    ax._kfanim_fitted = True
     changed = False
     for data, get, set_ in ((x, ax.get_xlim, ax.set_xlim), (y, ax.get_ylim, ax.set_ylim)):
         if data is None:
@@ -300,10 +305,16 @@ def fit_limits(
         low, high = found
         lim_low, lim_high = get()
         span = lim_high - lim_low
-        leaves = low < lim_low or high > lim_high
-        too_small = (high - low) < shrink * span and span > 0
-        if leaves or too_small:
-            set_(*padded_limits(low, high, margin))
+        if first or (span > 0 and (high - low) < shrink * span):
+            new_low, new_high = padded_limits(low, high, margin)
+        elif low < lim_low or high > lim_high:
+            pad = (margin + headroom) * max(high - low, 1e-9 * max(1.0, abs(high)))
+            new_low = low - pad if low < lim_low else lim_low
+            new_high = high + pad if high > lim_high else lim_high
+        else:
+            continue
+        if (new_low, new_high) != (lim_low, lim_high):
+            set_(new_low, new_high)
             changed = True
     return changed
 

@@ -36,8 +36,9 @@ def motion_points(animation, mesh, times: np.ndarray) -> np.ndarray:
     posed vertex lies in the convex hull of its frame's 8 posed corners.
     """
     low, high = np.asarray(mesh.bounds, dtype=float).reshape(2, 3)
-    corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
-                        for z in (low[2], high[2])])  # fmt: skip
+    corners = np.array(
+        [[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])]
+    )
     poses = np.asarray(animation.pose(np.atleast_1d(np.asarray(times, dtype=float))))
     points = np.einsum("fij,cj->fci", poses[:, :3, :3], corners) + poses[:, None, :3, 3]
     return points.reshape(-1, 3)
@@ -68,8 +69,14 @@ def camera_for(
     points = np.asarray(points, dtype=float)
     if points.shape == (6,):
         low, high = points.reshape(3, 2).T
-        points = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
-                           for z in (low[2], high[2])])  # fmt: skip
+        points = np.array(
+            [
+                [x, y, z]
+                for x in (low[0], high[0])
+                for y in (low[1], high[1])
+                for z in (low[2], high[2])
+            ]
+        )
     points = points.reshape(-1, 3)
     focus = (points.min(axis=0) + points.max(axis=0)) / 2.0
     towards = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
@@ -119,9 +126,15 @@ def _open_writer(path: Path, suffix: str, fps: float):
         # GIF frame delays are whole centiseconds; Pillow takes milliseconds.
         return imageio.get_writer(path, mode="I", duration=1000.0 / fps, loop=0)
     return imageio.get_writer(
-        path, format="FFMPEG", mode="I", fps=fps, codec="libx264", quality=7,
-        pixelformat="yuv420p", macro_block_size=2,
-    )  # fmt: skip
+        path,
+        format="FFMPEG",
+        mode="I",
+        fps=fps,
+        codec="libx264",
+        quality=7,
+        pixelformat="yuv420p",
+        macro_block_size=2,
+    )
 
 
 def _scene(animation, mesh, size, times):
@@ -136,8 +149,9 @@ def _scene(animation, mesh, size, times):
     path_points = np.asarray(animation.pose(dense))[:, :3, 3]
     if np.ptp(path_points, axis=0).max() > 1e-9:
         viewer.add_path(path_points, width=2.0)
-    caption = viewer.plotter.add_text("", position=(6, 4), font_size=max(6, size[1] // 40),
-                                      color="#333333")  # fmt: skip
+    caption = viewer.plotter.add_text(
+        "", position=(6, 4), font_size=max(6, size[1] // 40), color="#333333"
+    )
     extent = motion_points(animation, mesh, np.concatenate([times, dense]))
     position, focus = camera_for(extent, aspect=size[0] / size[1])
     viewer.look_at(position=position, focus=focus, up=(0.0, 1.0, 0.0))

@@ -189,89 +189,144 @@ class Studio(Explorer):
 
     def _build_controls(self) -> None:
         small = widgets.Layout(width="auto")
-        self.play = widgets.Play(value=0, min=0, max=1, step=1, repeat=True,
-                                 description="play", tooltip="play the animation")  # fmt: skip
-        self.frame = widgets.IntSlider(value=0, min=0, max=1, description="frame",
-                                       continuous_update=True, layout=widgets.Layout(width="380px"))  # fmt: skip
+        self.play = widgets.Play(
+            value=0,
+            min=0,
+            max=1,
+            step=1,
+            repeat=True,
+            description="play",
+            tooltip="play the animation",
+        )
+        self.frame = widgets.IntSlider(
+            value=0,
+            min=0,
+            max=1,
+            description="frame",
+            continuous_update=True,
+            layout=widgets.Layout(width="380px"),
+        )
         widgets.jslink((self.play, "value"), (self.frame, "value"))
         self.play.observe(self._on_play, names="value")
         self.frame.observe(self._on_frame, names="value")
         self.clock = widgets.HTML(layout=widgets.Layout(width="150px"))
         self.track_chooser = widgets.Dropdown(description="track", layout=small)
         self.track_chooser.observe(self._on_track, names="value")
-        self.interpolation_chooser = widgets.Dropdown(description="interpolation", layout=small,
-                                                      style={"description_width": "initial"})  # fmt: skip
+        self.interpolation_chooser = widgets.Dropdown(
+            description="interpolation", layout=small, style={"description_width": "initial"}
+        )
         self.interpolation_chooser.observe(self._on_interpolation, names="value")
-        self.add_button = widgets.Button(description="Add key", icon="plus",
-                                         tooltip="key the chosen track at the current time")  # fmt: skip
-        self.delete_button = widgets.Button(description="Delete key", icon="trash",
-                                            tooltip="delete the selected key")  # fmt: skip
+        self.add_button = widgets.Button(
+            description="Add key", icon="plus", tooltip="key the chosen track at the current time"
+        )
+        self.delete_button = widgets.Button(
+            description="Delete key", icon="trash", tooltip="delete the selected key"
+        )
         self.add_button.on_click(self._on_add)
         self.delete_button.on_click(self._on_delete)
         field = widgets.Layout(width="150px")
         style = {"description_width": "70px"}
         self.key_label = widgets.HTML(layout=widgets.Layout(width="170px"))
-        self.key_time = widgets.FloatText(description="time (s)", step=0.1, layout=field,
-                                          style=style)  # fmt: skip
+        self.key_time = widgets.FloatText(
+            description="time (s)", step=0.1, layout=field, style=style
+        )
         self.key_time.observe(self._on_key_time, names="value")
-        self.key_fields = [widgets.FloatText(step=0.1, layout=widgets.Layout(width="170px"),
-                                             style={"description_width": "85px"})
-                           for _ in COMPONENT_COLORS]  # fmt: skip
+        self.key_fields = [
+            widgets.FloatText(
+                step=0.1, layout=widgets.Layout(width="170px"), style={"description_width": "85px"}
+            )
+            for _ in COMPONENT_COLORS
+        ]
         for key_field in self.key_fields:
             key_field.observe(self._on_key_value, names="value")
-        self.ghost_every = widgets.FloatSlider(value=0.0, min=0.0, max=2.0, step=0.25,
-                                               description="ghosts every (s)",
-                                               style={"description_width": "initial"},
-                                               readout_format=".2f")  # fmt: skip
+        self.ghost_every = widgets.FloatSlider(
+            value=0.0,
+            min=0.0,
+            max=2.0,
+            step=0.25,
+            description="ghosts every (s)",
+            style={"description_width": "initial"},
+            readout_format=".2f",
+        )
         self.ghost_every.observe(self._on_ghosts, names="value")
-        self.show_path = widgets.Checkbox(value=True, description="motion path", indent=False,
-                                          layout=small)  # fmt: skip
+        self.show_path = widgets.Checkbox(
+            value=True, description="motion path", indent=False, layout=small
+        )
         self.show_path.observe(self._on_show_path, names="value")
-        self.animation_upload = widgets.FileUpload(accept=".json", multiple=False,
-                                                   description="Load animation")  # fmt: skip
+        self.animation_upload = widgets.FileUpload(
+            accept=".json", multiple=False, description="Load animation"
+        )
         self.animation_upload.observe(self._on_animation_upload, names="value")
-        self.mesh_upload = widgets.FileUpload(accept=",".join(MESH_SUFFIXES), multiple=False,
-                                              description="Load mesh")  # fmt: skip
+        self.mesh_upload = widgets.FileUpload(
+            accept=",".join(MESH_SUFFIXES), multiple=False, description="Load mesh"
+        )
         self.mesh_upload.observe(self._on_mesh_upload, names="value")
-        self.default_button = widgets.Button(description="Bundled default", icon="undo",
-                                             tooltip="the bundled animation and airplane")  # fmt: skip
+        self.default_button = widgets.Button(
+            description="Bundled default", icon="undo", tooltip="the bundled animation and airplane"
+        )
         self.default_button.on_click(self._on_default)
         self.download = widgets.HTML()
         self.render_format = widgets.Dropdown(
-            options=[("GIF", ".gif"), ("MP4", ".mp4")], value=".gif", layout=widgets.Layout(width="80px")
-        )  # fmt: skip
-        self.render_button = widgets.Button(description="Render", icon="film",
-                                            tooltip="render the animation to a file")  # fmt: skip
+            options=[("GIF", ".gif"), ("MP4", ".mp4")],
+            value=".gif",
+            layout=widgets.Layout(width="80px"),
+        )
+        self.render_button = widgets.Button(
+            description="Render", icon="film", tooltip="render the animation to a file"
+        )
         self.render_button.on_click(self._on_render)
-        self.render_progress = widgets.IntProgress(min=0, max=1, value=0,
-                                                   layout=widgets.Layout(width="120px"))  # fmt: skip
+        self.render_progress = widgets.IntProgress(
+            min=0, max=1, value=0, layout=widgets.Layout(width="120px")
+        )
         self.render_link = widgets.HTML()
 
     def _build_figure(self) -> None:
         with plot.lesson_style():
             fig = plot.new_figure((6.2, 4.9), dpi=80)
-            grid = fig.add_gridspec(2, 1, height_ratios=[1.0, 1.8], hspace=0.45, left=0.17,
-                                    right=0.96, top=0.94, bottom=0.11)  # fmt: skip
+            grid = fig.add_gridspec(
+                2,
+                1,
+                height_ratios=[1.0, 1.8],
+                hspace=0.45,
+                left=0.17,
+                right=0.96,
+                top=0.94,
+                bottom=0.11,
+            )
             self.timeline_ax = fig.add_subplot(grid[0])
             self.graph_ax = fig.add_subplot(grid[1], sharex=self.timeline_ax)
-            plot.style_axes(self.timeline_ax, title="Timeline: click a key to select it, drag it to move it")
+            plot.style_axes(
+                self.timeline_ax, title="Timeline: click a key to select it, drag it to move it"
+            )
             self.timeline_ax.tick_params(labelbottom=True)
             ax = self.timeline_ax
-            self.timeline_keys = ax.plot([], [], ls="none", marker="D", ms=6,
-                                         color=plot.COLORS["key"], mec="white", mew=0.8)[0]  # fmt: skip
-            self.timeline_selected = ax.plot([], [], ls="none", marker="o", ms=13, mfc="none",
-                                             mec=SELECTED_COLOR, mew=2.0)[0]  # fmt: skip
+            self.timeline_keys = ax.plot(
+                [], [], ls="none", marker="D", ms=6, color=plot.COLORS["key"], mec="white", mew=0.8
+            )[0]
+            self.timeline_selected = ax.plot(
+                [], [], ls="none", marker="o", ms=13, mfc="none", mec=SELECTED_COLOR, mew=2.0
+            )[0]
             self.timeline_cursor = ax.axvline(0.0, color=plot.COLORS["cursor"], lw=1.2)
             ax = self.graph_ax
             self.curve_lines = [ax.plot([], [], color=c, lw=1.6)[0] for c in COMPONENT_COLORS]
-            self.key_marks = [ax.plot([], [], ls="none", marker="o", ms=6, color=c, mec="white",
-                                      mew=0.8)[0] for c in COMPONENT_COLORS]  # fmt: skip
-            self.graph_selected = ax.plot([], [], ls="none", marker="o", ms=12, mfc="none",
-                                          mec=SELECTED_COLOR, mew=2.0)[0]  # fmt: skip
+            self.key_marks = [
+                ax.plot([], [], ls="none", marker="o", ms=6, color=c, mec="white", mew=0.8)[0]
+                for c in COMPONENT_COLORS
+            ]
+            self.graph_selected = ax.plot(
+                [], [], ls="none", marker="o", ms=12, mfc="none", mec=SELECTED_COLOR, mew=2.0
+            )[0]
             self.graph_cursor = ax.axvline(0.0, color=plot.COLORS["cursor"], lw=1.2)
         self.figure = fig
-        moving = [self.timeline_keys, self.timeline_selected, self.timeline_cursor,
-                  *self.curve_lines, *self.key_marks, self.graph_selected, self.graph_cursor]  # fmt: skip
+        moving = [
+            self.timeline_keys,
+            self.timeline_selected,
+            self.timeline_cursor,
+            *self.curve_lines,
+            *self.key_marks,
+            self.graph_selected,
+            self.graph_cursor,
+        ]
         self.blitter = plot.Blitter(fig, moving)
         fig.canvas.mpl_connect("button_press_event", self._on_press)
         fig.canvas.mpl_connect("motion_notify_event", self._on_motion)
@@ -281,26 +336,33 @@ class Studio(Explorer):
         self.viewer = scene.Viewer(size=size)
         self.body = self.viewer.add_mesh(self.mesh)
         self._body_points = np.empty((self.mesh.vertices.shape[0], 3))
-        self.ghosts = self.viewer.add_mesh(pv.PolyData(), smooth=False,
-                                           color=scene.COLORS["ghost"], opacity=0.22)  # fmt: skip
+        self.ghosts = self.viewer.add_mesh(
+            pv.PolyData(), smooth=False, color=scene.COLORS["ghost"], opacity=0.22
+        )
         self.path = self.viewer.add_path(np.zeros((self.PATH_SAMPLES, 3)), width=2.5)
         self.path_keys = self.viewer.add_mesh(
-            pv.PolyData(np.zeros((1, 3))), smooth=False, color=plot.COLORS["key"],
-            render_points_as_spheres=True, point_size=9,
-        )  # fmt: skip
+            pv.PolyData(np.zeros((1, 3))),
+            smooth=False,
+            color=plot.COLORS["key"],
+            render_points_as_spheres=True,
+            point_size=9,
+        )
         self._frame_camera()
 
     def _layout(self) -> widgets.Widget:
         self.figure.canvas.layout = widgets.Layout(width="auto")
         transport = widgets.HBox([self.play, self.frame, self.clock])
-        tracks = widgets.HBox([self.track_chooser, self.interpolation_chooser,
-                               self.add_button, self.delete_button])  # fmt: skip
+        tracks = widgets.HBox(
+            [self.track_chooser, self.interpolation_chooser, self.add_button, self.delete_button]
+        )
         key = widgets.HBox([self.key_label, self.key_time, *self.key_fields])
         look = widgets.HBox([self.ghost_every, self.show_path])
-        files = widgets.HBox([self.animation_upload, self.download, self.mesh_upload,
-                              self.default_button])  # fmt: skip
-        render = widgets.HBox([self.render_format, self.render_button, self.render_progress,
-                               self.render_link])  # fmt: skip
+        files = widgets.HBox(
+            [self.animation_upload, self.download, self.mesh_upload, self.default_button]
+        )
+        render = widgets.HBox(
+            [self.render_format, self.render_button, self.render_progress, self.render_link]
+        )
         left = widgets.VBox([self.viewer.widget, look, files, render])
         right = widgets.VBox([self.figure.canvas, transport, tracks, key])
         box = widgets.VBox([widgets.HBox([left, right]), self.status])
@@ -460,8 +522,17 @@ class Studio(Explorer):
             ax.set_ylabel(unit, fontsize=8)
             ax.set_xlabel("time (s)", fontsize=8)
             handles = self.curve_lines[: track.dimension]
-            ax.legend(handles, labels, loc="lower right", bbox_to_anchor=(1.0, 1.0), fontsize=7,
-                      ncols=len(labels), frameon=False, borderaxespad=0.1, handlelength=1.5)  # fmt: skip
+            ax.legend(
+                handles,
+                labels,
+                loc="lower right",
+                bbox_to_anchor=(1.0, 1.0),
+                fontsize=7,
+                ncols=len(labels),
+                frameon=False,
+                borderaxespad=0.1,
+                handlelength=1.5,
+            )
             ax.set_ylim(*plot.padded_limits(*self._range(curves, keys), margin=0.15))
             changed = True
         elif plot.fit_limits(ax, y=np.concatenate([curves.ravel(), keys.ravel()])):
@@ -505,8 +576,9 @@ class Studio(Explorer):
     def _update_download(self) -> None:
         text = json.dumps(self.animation.to_dict(), indent=1) + "\n"
         name = _mesh_name(self.animation.name) + ".json"
-        self.download.value = _data_link(text.encode("utf-8"), "application/json", name,
-                                         "Save animation (JSON)")  # fmt: skip
+        self.download.value = _data_link(
+            text.encode("utf-8"), "application/json", name, "Save animation (JSON)"
+        )
 
     def _show_time(self, redraw: bool = False) -> None:
         """The one per-frame update: pose the mesh, move both time cursors, blit."""
@@ -552,12 +624,14 @@ class Studio(Explorer):
     def select_key(self, track_name: str, index: int) -> None:
         """Select key ``index`` of a track (its values go into the key fields)."""
         if track_name not in self.animation.tracks:
-            raise KeyframeError(f"there is no track {track_name!r}; tracks: "
-                                f"{', '.join(self.animation.tracks)}")  # fmt: skip
+            raise KeyframeError(
+                f"there is no track {track_name!r}; tracks: {', '.join(self.animation.tracks)}"
+            )
         track = self.animation.tracks[track_name]
         if not isinstance(index, int | np.integer) or not 0 <= index < len(track):
-            raise KeyframeError(f"track {track_name!r} has keys 0 to {len(track) - 1}; got "
-                                f"index = {index!r}")  # fmt: skip
+            raise KeyframeError(
+                f"track {track_name!r} has keys 0 to {len(track) - 1}; got index = {index!r}"
+            )
         index = int(index)
         self.selected = (track_name, index)
         if track_name != self.track_name:
@@ -628,8 +702,9 @@ class Studio(Explorer):
             raise KeyframeError("the studio needs an animation with at least one track")
         self.selected = None
         previous, self.animation = self.animation, animation
-        self.track_name = self._default_track() if self.track_name not in animation.tracks \
-            else self.track_name  # fmt: skip
+        self.track_name = (
+            self._default_track() if self.track_name not in animation.tracks else self.track_name
+        )
         self.time = min(self.time, animation.duration)
         try:
             self._frame_camera()
@@ -683,8 +758,9 @@ class Studio(Explorer):
             self.render_progress.max = total
             self.render_progress.value = done
 
-        render_animation(self.animation, self.mesh, path, size=size or self.RENDER_SIZE,
-                         progress=progress)  # fmt: skip
+        render_animation(
+            self.animation, self.mesh, path, size=size or self.RENDER_SIZE, progress=progress
+        )
         mime = "image/gif" if suffix == ".gif" else "video/mp4"
         self.render_link.value = _data_link(path.read_bytes(), mime, name, f"Download {name}")
         self.last_render = path

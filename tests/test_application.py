@@ -140,12 +140,14 @@ MISTAKES = {
     "minus-t": (lambda v, R, t: v @ R.T - t, "you subtracted t"),
     "transposed": (lambda v, R, t: R @ v.T + t[:, None], "the transpose"),
     "none": (lambda v, R, t: None, "it returns None"),
-    "in-place": (lambda v, R, t: np.add(np.matmul(v, R.T, out=v), t, out=v),
-                 "changed the original vertices in place"),
+    "in-place": (
+        lambda v, R, t: np.add(np.matmul(v, R.T, out=v), t, out=v),
+        "changed the original vertices in place",
+    ),
     "int": (lambda v, R, t: np.rint(v @ R.T + t).astype(int), "dtype int64"),
     "other": (lambda v, R, t: v @ R.T + 2 * t, "differs from R x + t: vertex"),
     "stub": (stub, "raises NotImplementedError"),
-}  # fmt: skip
+}
 
 
 def test_transform_accepts_the_worked_solution_and_other_correct_forms():
@@ -172,8 +174,9 @@ def test_the_check_uses_r_x_plus_t_as_scipy_does():
     R = Rotation.from_euler("xyz", [0.4, -0.7, 1.1]).as_matrix()  # extrinsic = fixed axes
     np.testing.assert_allclose(app._rotation([0.4, -0.7, 1.1]), R, atol=1e-12)
     expected = Rotation.from_matrix(R).apply(x) + [0.5, -1.0, 2.0]
-    np.testing.assert_allclose(app.solution("transform").function(x, R, [0.5, -1.0, 2.0]),
-                               expected, atol=1e-12)  # fmt: skip
+    np.testing.assert_allclose(
+        app.solution("transform").function(x, R, [0.5, -1.0, 2.0]), expected, atol=1e-12
+    )
 
 
 # -- bonus task ----------------------------------------------------------------------------------
@@ -193,21 +196,34 @@ def scipy_fixed(data):
 
 
 LOAD_MISTAKES = {
-    "degrees": (lambda d: (kf.fixed_angles(np.asarray(d["rotation_deg"]), d["order"]),
-                           d["translation"]), "the angles went in as degrees"),
+    "degrees": (
+        lambda d: (kf.fixed_angles(np.asarray(d["rotation_deg"]), d["order"]), d["translation"]),
+        "the angles went in as degrees",
+    ),
     "transposed": (lambda d: (scipy_fixed(d)[0].T, d["translation"]), "R is transposed"),
-    "reversed": (lambda d: (kf.fixed_angles(np.radians(d["rotation_deg"]), d["order"][::-1]),
-                            d["translation"]), "reverse order"),
-    "euler": (lambda d: (kf.euler_angles(np.radians(d["rotation_deg"]), d["order"]),
-                         d["translation"]), "you used Euler angles"),
-    "order-ignored": (lambda d: (kf.fixed_angles(np.radians(d["rotation_deg"]), "xyz"),
-                                 d["translation"]), "order 'yzx' was ignored"),
+    "reversed": (
+        lambda d: (
+            kf.fixed_angles(np.radians(d["rotation_deg"]), d["order"][::-1]),
+            d["translation"],
+        ),
+        "reverse order",
+    ),
+    "euler": (
+        lambda d: (kf.euler_angles(np.radians(d["rotation_deg"]), d["order"]), d["translation"]),
+        "you used Euler angles",
+    ),
+    "order-ignored": (
+        lambda d: (kf.fixed_angles(np.radians(d["rotation_deg"]), "xyz"), d["translation"]),
+        "order 'yzx' was ignored",
+    ),
     "no-rotation": (lambda d: (np.eye(3), d["translation"]), "R is the identity"),
     "no-translation": (lambda d: (scipy_fixed(d)[0], np.zeros(3)), "turn.json'): t should be"),
     "not-a-pair": (lambda d: scipy_fixed(d)[0], "should return a pair (R, t)"),
-    "defaults": (lambda d: scipy_fixed({**d, "translation": d.get("translation", [0, 0, 0])}),
-                 "a file without 'translation' should raise an error"),
-}  # fmt: skip
+    "defaults": (
+        lambda d: scipy_fixed({**d, "translation": d.get("translation", [0, 0, 0])}),
+        "a file without 'translation' should raise an error",
+    ),
+}
 
 
 def test_load_transform_accepts_the_worked_solution_and_scipy():
@@ -252,7 +268,9 @@ def test_arrow_keys_step_through_the_key_frames(explorer):
     keys = np.unique(np.concatenate([t.times for t in explorer.animation.tracks.values()]))
     explorer.on_key({"type": "keydown", "key": "ArrowRight"})
     assert explorer.time == pytest.approx(keys[1])
-    assert explorer.last_action.startswith(f"ArrowRight: next key frame: key frame 2 of {keys.size}")
+    assert explorer.last_action.startswith(
+        f"ArrowRight: next key frame: key frame 2 of {keys.size}"
+    )
     explorer.on_key({"type": "keydown", "key": "ArrowRight"})
     assert explorer.time == pytest.approx(keys[2])
     explorer.on_key({"type": "keydown", "key": "ArrowLeft"})

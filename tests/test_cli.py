@@ -50,10 +50,11 @@ def test_python_dash_m_kfanim_render_writes_the_file(tmp_path):
     kf.save_animation(short_animation(), save_path)
     out = tmp_path / "hop.gif"
     result = subprocess.run(
-        [sys.executable, "-m", "kfanim", "render", str(out), "--animation", str(save_path),
-         *TINY],
-        capture_output=True, text=True, timeout=120,
-    )  # fmt: skip
+        [sys.executable, "-m", "kfanim", "render", str(out), "--animation", str(save_path), *TINY],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert result.returncode == 0, result.stderr
     assert iio.imread(out, index=None).shape[0] == 8  # 2 s at 4 fps
     assert "Traceback" not in result.stderr
@@ -83,8 +84,14 @@ def test_fps_defaults_to_the_animations(tmp_path):
 
 def test_progress_is_reported_for_every_frame(tmp_path):
     calls = []
-    render.render_animation(short_animation(), kf.default_mesh(), tmp_path / "p.gif", fps=3,
-                            size=(32, 24), progress=lambda done, total: calls.append((done, total)))  # fmt: skip
+    render.render_animation(
+        short_animation(),
+        kf.default_mesh(),
+        tmp_path / "p.gif",
+        fps=3,
+        size=(32, 24),
+        progress=lambda done, total: calls.append((done, total)),
+    )
     assert calls == [(k, 6) for k in range(1, 7)]
 
 
@@ -154,15 +161,26 @@ def write(path, text):
     ("option", "make", "message"),
     [
         ("--animation", lambda d: d / "missing.json", "missing.json: no such file"),
-        ("--animation", lambda d: write(d / "broken.json", '{"format": "kfanim-anim'),
-         "broken.json: invalid JSON"),
-        ("--animation", lambda d: write(d / "v9.json", json.dumps(
-            {**kf.default_animation().to_dict(), "version": 9})), "v9.json"),
+        (
+            "--animation",
+            lambda d: write(d / "broken.json", '{"format": "kfanim-anim'),
+            "broken.json: invalid JSON",
+        ),
+        (
+            "--animation",
+            lambda d: write(
+                d / "v9.json", json.dumps({**kf.default_animation().to_dict(), "version": 9})
+            ),
+            "v9.json",
+        ),
         ("--mesh", lambda d: d / "missing.obj", "missing.obj"),
-        ("--mesh", lambda d: write(d / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n"),
-         "bad.obj"),
+        (
+            "--mesh",
+            lambda d: write(d / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n"),
+            "bad.obj",
+        ),
     ],
-)  # fmt: skip
+)
 def test_bad_files_exit_1_naming_the_file(tmp_path, capsys, option, make, message):
     path = make(tmp_path)
     out = tmp_path / "out.gif"

@@ -33,8 +33,12 @@ def studio():
 
 
 def short_animation(fps=8.0, duration=1.0):
-    position = kf.Track("position", [0.0, duration / 2, duration],
-                        [[0, 0, 0], [0.5, 0.3, 0], [1, 0, 0]], interpolation="linear")  # fmt: skip
+    position = kf.Track(
+        "position",
+        [0.0, duration / 2, duration],
+        [[0, 0, 0], [0.5, 0.3, 0], [1, 0, 0]],
+        interpolation="linear",
+    )
     orientation = kf.Track("orientation", [0.0, duration], [[0, 0, 0], [0, 1.0, 0]])
     return kf.Animation([position, orientation], fps=fps, name="short")
 
@@ -47,7 +51,7 @@ def upload(widget, data: bytes, name: str) -> None:
             "type": "application/octet-stream",
             "size": len(data),
             "content": memoryview(data),
-            "last_modified": datetime.datetime(2024, 1, 1, tzinfo=datetime.timezone.utc),
+            "last_modified": datetime.datetime(2024, 1, 1, tzinfo=datetime.UTC),
         },
     )
 
@@ -176,14 +180,18 @@ def test_key_time_field_moves_the_key(studio):
 @pytest.mark.parametrize(
     ("edit", "message"),
     [
-        (lambda s, t: setattr(s.key_time, "value", float(t.times[3])),
-         r"track 'position': time = .* is the time of key 3 .*two keys cannot share a time"),
-        (lambda s, t: setattr(s.key_time, "value", -1.0),
-         r"must be one finite number >= 0 \(seconds\); got -1.0"),
+        (
+            lambda s, t: setattr(s.key_time, "value", float(t.times[3])),
+            r"track 'position': time = .* is the time of key 3 .*two keys cannot share a time",
+        ),
+        (
+            lambda s, t: setattr(s.key_time, "value", -1.0),
+            r"must be one finite number >= 0 \(seconds\); got -1.0",
+        ),
         (lambda s, t: setattr(s.key_fields[0], "value", float("nan")), r"is not finite"),
     ],
     ids=["time-of-another-key", "negative-time", "nan-value"],
-)  # fmt: skip
+)
 def test_an_invalid_edit_shows_its_message_and_keeps_the_animation(studio, edit, message):
     studio.select_key("position", 2)
     before = studio.animation
@@ -341,8 +349,9 @@ def test_a_good_upload_replaces_the_animation(studio):
 def test_the_download_link_holds_the_current_animation(studio):
     studio.frame.value = 100
     studio.add_button.click()
-    match = re.search(r'download="([^"]+)" href="data:application/json;base64,([^"]+)"',
-                      studio.download.value)  # fmt: skip
+    match = re.search(
+        r'download="([^"]+)" href="data:application/json;base64,([^"]+)"', studio.download.value
+    )
     assert match and match.group(1) == "loop-the-loop.json"
     saved = kf.loads_animation(base64.b64decode(match.group(2)), source="download")
     assert saved == studio.animation

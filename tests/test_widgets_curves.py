@@ -167,7 +167,8 @@ def test_linear_time_slider_shows_segment_u_and_point():
         explorer.controls["t"].value = t
         index = int(np.searchsorted(times, t, side="right") - 1)
         u = (t - times[index]) / (times[index + 1] - times[index])
-        assert f"segment {index}, u = {u:.2f}" in explorer.artists["label"].get_text()
+        assert f"segment {index}, u = {u:.2f}" in explorer.caption()
+        assert f"<b>segment {index}</b>, u = {u:.2f}" in explorer.readout.value
         assert_allclose(explorer.artists["point1"].get_xydata()[0], [t, np.interp(t, times, values)])
         expected = [np.interp(t, times, points[:, 0]), np.interp(t, times, points[:, 1])]
         assert_allclose(explorer.artists["point2"].get_xydata()[0], expected)
@@ -420,7 +421,7 @@ def test_polynomial_count_and_spacing():
         assert_allclose(curve[:, 1], oracle(curve[:, 0]), atol=1e-9)
         assert_allclose(explorer.artists["keys"].get_xdata(), keys)
         error = np.max(np.abs(oracle(curve[:, 0]) - 1.0 / (1.0 + 25.0 * curve[:, 0] ** 2)))
-        assert f"max |P(x) - f(x)| = {error:.3f}" in explorer.artists["label"].get_text()
+        assert f"max |P(x) - f(x)| = {error:.3f}" in explorer.readout.value
     explorer.controls["spacing"].value = "chebyshev"
     keys = np.sort(np.cos(np.arange(13) * np.pi / 12))  # Chebyshev extreme points
     assert_allclose(explorer.artists["keys"].get_xdata(), keys, atol=1e-12)
@@ -430,13 +431,13 @@ def test_polynomial_count_and_spacing():
     assert np.max(np.abs(curve[:, 1])) < 1.1  # Chebyshev keys tame Runge
 
 
-def test_polynomial_axis_grows_with_runge():
+def test_polynomial_keys_slider_only_blits():
     explorer = widgets.polynomial_explorer(count=5)
     full = explorer.blitter.full_draws
-    explorer.controls["count"].value = 15
-    top = explorer.axes["curve"].get_ylim()[1]
-    assert top > np.max(explorer.artists["curve"].get_ydata())
-    assert explorer.blitter.full_draws == full + 1
+    for count in range(2, 16):
+        explorer.controls["count"].value = count
+    assert explorer.blitter.full_draws == full  # fixed limits: the swings leave the frame
+    assert np.max(explorer.artists["curve"].get_ydata()) > explorer.axes["curve"].get_ylim()[1]
 
 
 # -- 04 bezier ----------------------------------------------------------------------------
@@ -555,8 +556,9 @@ def test_local_global_shading_shows_where_each_curve_changed():
     assert band.get_x() + band.get_width() == pytest.approx(times[6], abs=step)  # ... and after
     poly = explorer.artists["polynomial_curve"].get_xydata()
     assert_allclose(poly[:, 1], BarycentricInterpolator(times, values)(poly[:, 0]), atol=1e-9)
-    assert "everywhere" in explorer.artists["polynomial_label"].get_text()
-    assert "everywhere" in explorer.artists["bezier_label"].get_text()
+    assert explorer.changes["polynomial"] == "changed: everywhere"
+    assert explorer.changes["bezier"] == "changed: everywhere"
+    assert explorer.changes["catmull-rom"] == "changed: 2.0 < t < 6.0"
     control = np.column_stack([times, values])
     bezier = explorer.artists["bezier_curve"].get_xydata()
     assert_allclose(bezier, bezier_oracle(control)(np.linspace(0, 1, bezier.shape[0])),

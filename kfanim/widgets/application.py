@@ -241,8 +241,9 @@ def _check_mesh_class(result: CheckResult, make) -> CheckResult:
     result.ok("vertices (4, 3) float and triangles (4, 3) int, from Python lists of whole numbers")
     given_v = np.array(vertices, dtype=float)
     given_t = np.array(triangles)
-    ran, built = _call(result, f"{_name(make)}(vertex array, triangle array)", make, given_v,
-                       given_t)  # fmt: skip
+    ran, built = _call(
+        result, f"{_name(make)}(vertex array, triangle array)", make, given_v, given_t
+    )
     if not ran:
         return result
     stored = _field(built, "vertices")[1]
@@ -282,17 +283,26 @@ def _rotation(angles, order="xyz") -> np.ndarray:
 def _diagnose_transform(result: CheckResult, got, x, R, t) -> None:
     right = x @ R.T + t
     mistakes = (
-        (x @ R + t, "you computed vertices @ R + t: with one vertex per row that is R^T x + t, "
-                    "the opposite rotation. R x for rows is vertices @ R.T"),
+        (
+            x @ R + t,
+            "you computed vertices @ R + t: with one vertex per row that is R^T x + t, "
+            "the opposite rotation. R x for rows is vertices @ R.T",
+        ),
         (x @ R.T, "the rotation is right, but the translation t is missing: add + t"),
-        (x @ R, "two things: vertices @ R is the opposite rotation (use vertices @ R.T), "
-                "and the translation t is missing"),
-        ((x + t) @ R.T, "you translated first and then rotated, R (x + t); the lesson's "
-                        "x -> R x + t rotates about the origin first, then moves by t"),
+        (
+            x @ R,
+            "two things: vertices @ R is the opposite rotation (use vertices @ R.T), "
+            "and the translation t is missing",
+        ),
+        (
+            (x + t) @ R.T,
+            "you translated first and then rotated, R (x + t); the lesson's "
+            "x -> R x + t rotates about the origin first, then moves by t",
+        ),
         (x + t, "the translation is right, but the rotation is missing"),
         (x @ R.T - t, "you subtracted t; the transformation adds it: R x + t"),
         ((x - t) @ R.T, "you computed R (x - t); the lesson's transformation is R x + t"),
-    )  # fmt: skip
+    )
     for candidate, message in mistakes:
         if np.allclose(got, candidate, atol=1e-9):
             result.fail(message)
@@ -348,8 +358,7 @@ def check_transform(fn: Callable) -> CheckResult:
         return result
     result.ok("R x + t for 6 random vertices (a rotation about x, y and z, then a translation)")
     result.ok("the original vertices are unchanged, and the result is a new (N, 3) array")
-    ran, one = _call(result, f"{_name(fn)} on one vertex", fn, x[:1].copy(), np.eye(3),
-                     np.zeros(3))  # fmt: skip
+    ran, one = _call(result, f"{_name(fn)} on one vertex", fn, x[:1].copy(), np.eye(3), np.zeros(3))
     if ran and not np.allclose(np.asarray(one, dtype=float), x[:1]):
         result.fail("with R = I and t = 0 a vertex should stay where it is")
     elif ran:
@@ -358,8 +367,11 @@ def check_transform(fn: Callable) -> CheckResult:
 
 
 # -- task 3 (bonus): load the transformation from a file --------------------------------------
-TRANSFORM_FILE_EXAMPLE = {"rotation_deg": [10.0, 20.0, 30.0], "order": "xyz",
-                          "translation": [0.5, 0.0, -1.0]}  # fmt: skip
+TRANSFORM_FILE_EXAMPLE = {
+    "rotation_deg": [10.0, 20.0, 30.0],
+    "order": "xyz",
+    "translation": [0.5, 0.0, -1.0],
+}
 
 
 def _write_json(folder: Path, name: str, data) -> str:
@@ -390,24 +402,35 @@ def _diagnose_rotation(result: CheckResult, R, data: dict, label: str) -> None:
     order = data["order"]
     expected = _rotation(np.radians(degrees), order)
     mistakes = (
-        (_rotation(degrees, order), "the angles went in as degrees: the file holds degrees, "
-                                    "kfanim takes radians (np.radians(...) first)"),
+        (
+            _rotation(degrees, order),
+            "the angles went in as degrees: the file holds degrees, "
+            "kfanim takes radians (np.radians(...) first)",
+        ),
         (expected.T, "R is transposed (the inverse rotation)"),
-        (_rotation(np.radians(degrees), order[::-1]), "the rotations are applied in the "
-                                                      "reverse order"),
-        (rotations.euler_angles(np.radians(degrees), order), "you used Euler angles (moving "
-                                                             "axes); the file means fixed angles: "
-                                                             "kf.fixed_angles(angles, order)"),
-        (_rotation(np.radians(degrees), "xyz"), f"the file's order {order!r} was ignored "
-                                                "(read data['order'])"),
+        (
+            _rotation(np.radians(degrees), order[::-1]),
+            "the rotations are applied in the reverse order",
+        ),
+        (
+            rotations.euler_angles(np.radians(degrees), order),
+            "you used Euler angles (moving "
+            "axes); the file means fixed angles: "
+            "kf.fixed_angles(angles, order)",
+        ),
+        (
+            _rotation(np.radians(degrees), "xyz"),
+            f"the file's order {order!r} was ignored (read data['order'])",
+        ),
         (np.eye(3), "R is the identity: the rotation from the file is missing"),
-    )  # fmt: skip
+    )
     for candidate, message in mistakes:
         if np.allclose(R, candidate, atol=1e-9):
             result.fail(f"{label}: {message}")
             return
-    result.fail(f"{label}: R differs from kf.fixed_angles(np.radians({degrees.tolist()}), "
-                f"{order!r})")  # fmt: skip
+    result.fail(
+        f"{label}: R differs from kf.fixed_angles(np.radians({degrees.tolist()}), {order!r})"
+    )
 
 
 def check_load_transform(fn: Callable) -> CheckResult:
@@ -420,9 +443,11 @@ def check_load_transform(fn: Callable) -> CheckResult:
     result = CheckResult(f"Bonus, {_name(fn)}(path)")
     cases = (
         ("turn.json", TRANSFORM_FILE_EXAMPLE),
-        ("other_order.json", {"rotation_deg": [-35.0, 50.0, 15.0], "order": "yzx",
-                              "translation": [0.0, 2.0, 0.25]}),
-    )  # fmt: skip
+        (
+            "other_order.json",
+            {"rotation_deg": [-35.0, 50.0, 15.0], "order": "yzx", "translation": [0.0, 2.0, 0.25]},
+        ),
+    )
     with tempfile.TemporaryDirectory(prefix="kfanim-check-") as folder:
         folder = Path(folder)
         for name, data in cases:
@@ -441,8 +466,10 @@ def check_load_transform(fn: Callable) -> CheckResult:
             if not np.allclose(R, expected, atol=1e-9):
                 _diagnose_rotation(result, R, data, label)
                 return result
-            result.ok(f"{name}: R (fixed angles {data['rotation_deg']} deg, order "
-                      f"{data['order']!r}) and t are right")  # fmt: skip
+            result.ok(
+                f"{name}: R (fixed angles {data['rotation_deg']} deg, order "
+                f"{data['order']!r}) and t are right"
+            )
         broken = {k: v for k, v in TRANSFORM_FILE_EXAMPLE.items() if k != "translation"}
         path = _write_json(folder, "broken.json", broken)
         try:
@@ -560,15 +587,19 @@ class KeyPressExplorer(Explorer):
     takes the ipyevents event dict, e.g. ``{"type": "keydown", "key": "ArrowRight"}``.
     """
 
-    def __init__(self, transform: Callable, mesh=None, animation=None, step_degrees=10.0,
-                 size=(480, 330)) -> None:  # fmt: skip
+    def __init__(
+        self, transform: Callable, mesh=None, animation=None, step_degrees=10.0, size=(480, 330)
+    ) -> None:
         super().__init__()
-        from .. import keyframes, mesh as meshes, scene
+        from .. import keyframes, scene
+        from .. import mesh as meshes
 
         self.transform = transform
         self.original = _as_mesh(meshes.default_mesh() if mesh is None else mesh)
         self.animation = keyframes.default_animation() if animation is None else animation
-        self.key_times = np.unique(np.concatenate([tr.times for tr in self.animation.tracks.values()]))
+        self.key_times = np.unique(
+            np.concatenate([tr.times for tr in self.animation.tracks.values()])
+        )
         self.step = np.radians(float(step_degrees))
         self.nudge = np.eye(3)
         self.time = 0.0
@@ -577,8 +608,12 @@ class KeyPressExplorer(Explorer):
         # The image backend: the picture is a DOM element that takes focus and key presses.
         self.viewer = scene.Viewer(size=size, backend_name="image")
         self.render_model = self.viewer.add_mesh(self.original)
-        self.viewer.add_path(np.asarray(self.animation.pose(np.linspace(
-            0.0, self.animation.duration, 200)))[:, :3, 3], width=2.0)  # fmt: skip
+        self.viewer.add_path(
+            np.asarray(self.animation.pose(np.linspace(0.0, self.animation.duration, 200)))[
+                :, :3, 3
+            ],
+            width=2.0,
+        )
         self._frame_camera()
         self._build_widgets()
         self.update()
@@ -598,10 +633,18 @@ class KeyPressExplorer(Explorer):
 
         fps = self.animation.fps
         last = max(1, int(round(self.animation.duration * fps)))
-        self.play = widgets.Play(value=0, min=0, max=last, step=1, repeat=True,
-                                 interval=max(1, int(round(1000 / fps))), description="play")  # fmt: skip
-        self.frame = widgets.IntSlider(value=0, min=0, max=last, description="frame",
-                                       layout=widgets.Layout(width="340px"))  # fmt: skip
+        self.play = widgets.Play(
+            value=0,
+            min=0,
+            max=last,
+            step=1,
+            repeat=True,
+            interval=max(1, int(round(1000 / fps))),
+            description="play",
+        )
+        self.frame = widgets.IntSlider(
+            value=0, min=0, max=last, description="frame", layout=widgets.Layout(width="340px")
+        )
         widgets.jslink((self.play, "value"), (self.frame, "value"))
         self.play.observe(self._on_play, names="value")
         self.frame.observe(self._on_frame, names="value")
@@ -612,8 +655,9 @@ class KeyPressExplorer(Explorer):
         )
         legend = widgets.HTML(f"<table style='font-size:90%'>{rows}</table>")
         self.image = self.viewer.widget
-        self.events = Event(source=self.image, watched_events=["keydown"],
-                            prevent_default_action=True)  # fmt: skip
+        self.events = Event(
+            source=self.image, watched_events=["keydown"], prevent_default_action=True
+        )
         self.events.on_dom_event(self.on_key)
         picture = widgets.VBox([self.image, widgets.HBox([self.play, self.frame])])
         self.view = widgets.VBox([widgets.HBox([picture, legend]), self.log, self.status])
@@ -664,8 +708,10 @@ class KeyPressExplorer(Explorer):
                 target = earlier[-1] if earlier.size else self.key_times[0]
             self._set_time(target)
             index = int(np.argmin(np.abs(self.key_times - self.time)))
-            line = (f"{key}: {what}: key frame {index + 1} of {self.key_times.size} "
-                    f"at t = {self.time:.2f} s")  # fmt: skip
+            line = (
+                f"{key}: {what}: key frame {index + 1} of {self.key_times.size} "
+                f"at t = {self.time:.2f} s"
+            )
         elif axis is None:
             self.nudge = np.eye(3)
             line = f"{key}: {what}"
@@ -702,8 +748,10 @@ class KeyPressExplorer(Explorer):
         return self.viewer.screenshot()
 
     def __repr__(self) -> str:
-        return (f"<key-press explorer: {_name(self.transform)} on {self.original.vertices.shape[0]}"
-                " vertices; run the notebook and press keys on the picture>")  # fmt: skip
+        return (
+            f"<key-press explorer: {_name(self.transform)} on {self.original.vertices.shape[0]}"
+            " vertices; run the notebook and press keys on the picture>"
+        )
 
 
 def _as_mesh(mesh):
@@ -719,8 +767,9 @@ def _as_mesh(mesh):
     return Mesh(vertices, triangles)
 
 
-def keypress_explorer(transform: Callable | None = None, mesh=None, animation=None,
-                      step_degrees: float = 10.0) -> KeyPressExplorer:  # fmt: skip
+def keypress_explorer(
+    transform: Callable | None = None, mesh=None, animation=None, step_degrees: float = 10.0
+) -> KeyPressExplorer:
     """Bind ``transform(vertices, R, t)`` to key presses on a 3D view of ``mesh``.
 
     Until ``check_transform(transform)`` passes, the worked solution stands in (and the
@@ -732,8 +781,9 @@ def keypress_explorer(transform: Callable | None = None, mesh=None, animation=No
     elif not check_transform(transform).passed:
         fallback = _name(transform)
         transform = solution("transform").function
-    explorer = KeyPressExplorer(transform, mesh=mesh, animation=animation,
-                                step_degrees=step_degrees)  # fmt: skip
+    explorer = KeyPressExplorer(
+        transform, mesh=mesh, animation=animation, step_degrees=step_degrees
+    )
     if fallback:
         explorer.show_info(
             f"{fallback} does not pass check_transform yet, so the worked solution moves the "

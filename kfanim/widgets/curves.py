@@ -183,6 +183,32 @@ class _FigureExplorer(Explorer):
         if self.last_error is not None:
             self.clear_message()
 
+    # -- captions: text drawn only into the static picture -------------------------------------
+    # Text is the slowest thing to blit (~1.5 ms a line), so the live readouts are HTML widgets
+    # next to the canvas; the static picture (GitHub, nbviewer) gets them drawn into the axes.
+    def _caption_text(self, ax, x: float = 0.01, y: float = 0.97, **style):
+        """An invisible text box in ``ax`` that only ``snapshot_png`` shows."""
+        style = {"va": "top", "fontsize": 7.5, **style}
+        text = ax.text(x, y, "", transform=ax.transAxes, zorder=10,
+                       bbox={"facecolor": "white", "alpha": 0.85, "edgecolor": "none"}, **style)
+        text.set_visible(False)
+        return text
+
+    def captions(self) -> list:
+        """``(text artist, string)`` pairs describing the current state (for the picture)."""
+        return []
+
+    def snapshot_png(self) -> bytes:
+        shown = self.captions()
+        for text, value in shown:
+            text.set_text(value)
+            text.set_visible(True)
+        try:
+            return super().snapshot_png()
+        finally:
+            for text, _ in shown:
+                text.set_visible(False)
+
     def update(self, full: bool = False) -> None:  # pragma: no cover - every explorer has one
         raise NotImplementedError
 
@@ -314,10 +340,9 @@ class LinearExplorer(_FigureExplorer):
         a["segment2"] = ax2.plot([], [], color=COLORS["segment"], linewidth=4, alpha=0.7)[0]
         a["point1"] = ax1.plot([], [], "o", color=COLORS["segment"], markersize=8, zorder=6)[0]
         a["point2"] = ax2.plot([], [], "o", color=COLORS["segment"], markersize=8, zorder=6)[0]
-        a["label"] = ax1.text(0.02, 0.96, "", transform=ax1.transAxes, va="top", fontsize=8,
-                              bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"})
+        a["label"] = self._caption_text(ax1, fontsize=8)
         self.axes = {"1d": ax1, "2d": ax2, "velocity1": vel1, "velocity2": vel2}
-        return [a["span"], a["segment1"], a["segment2"], a["point1"], a["point2"], a["label"],
+        return [a["span"], a["segment1"], a["segment2"], a["point1"], a["point2"],
                 self.vel1.cursor, self.vel2.cursor]
 
     @guarded
@@ -338,11 +363,17 @@ class LinearExplorer(_FigureExplorer):
         a["segment2"].set_data(ends[:, 0], ends[:, 1])
         a["point1"].set_data([t], [value])
         a["point2"].set_data([point[0]], [point[1]])
-        a["label"].set_text(f"t = {t:.2f}: segment {index}, u = {u:.2f}")
         self.vel1.set_cursor(t)
         self.vel2.set_cursor(t)
         self.readout.value = self._formula(index, u, value, point)
         self._draw(full)
+
+    def caption(self) -> str:
+        index, u = self.line1.segment(self.t)
+        return f"t = {self.t:.2f}: segment {index}, u = {u:.2f}"
+
+    def captions(self) -> list:
+        return [(self.artists["label"], self.caption())]
 
     def _formula(self, index: int, u: float, value: float, point: np.ndarray) -> str:
         t, times = self.t, self.times
@@ -350,6 +381,7 @@ class LinearExplorer(_FigureExplorer):
         q0, q1 = self.line2.values[index], self.line2.values[index + 1]
         return (
             f"<div style='font-family:monospace;font-size:12px;line-height:1.4'>"
+            f"<b>segment {index}</b>, u = {_num(u, 2)}<br>"
             f"t<sub>{index}</sub> = {_num(times[index], 2)} &le; t = {_num(t, 2)} &le; "
             f"t<sub>{index + 1}</sub> = {_num(times[index + 1], 2)}<br>"
             f"u = (t &minus; t<sub>{index}</sub>)/(t<sub>{index + 1}</sub> &minus; "
@@ -441,8 +473,7 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
         a["selected"] = ax.plot([], [], "o", markerfacecolor="none", markeredgecolor="black",
                                 markersize=12, zorder=6)[0]
         a["point"] = ax.plot([], [], "o", color=COLORS["segment"], markersize=7, zorder=7)[0]
-        a["label"] = ax.text(0.01, 0.97, "", transform=ax.transAxes, va="top", fontsize=7.5,
-                             bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"})
+        a["label"] = self._caption_text(ax)
         self.vel = plot.DerivativeAxes(vel, key_times=self.times)
         self.acc = plot.DerivativeAxes(acc, colors=(COLORS["acceleration"],),
                                        key_times=self.times)
@@ -459,16 +490,16 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
                                            zorder=5)
         colors = [*BASIS_COLORS, "#333333"]
         a["bars"] = bars.bar(np.arange(5), np.zeros(5), color=colors, width=0.7)
-        a["bar_text"] = [bars.text(k, 0.0, "", ha="center", va="bottom", fontsize=7)
-                         for k in range(5)]
+        a["bar_text"] = [bars.text(k, 0.0, "", ha="center", va="bottom", fontsize=7,
+                                   visible=False) for k in range(5)]
         bars.set_xticks(np.arange(5), _TERM_LABELS, fontsize=7.5)
         bars.axhline(0.0, color="#444444", linewidth=0.6)
         bars.set_xlim(-0.6, 4.6)
         self.axes = {"curve": ax, "velocity": vel, "acceleration": acc, "basis": basis_ax,
                      "bars": bars}
         return [a["span"], a["curve"], a["segment"], a["tangent_lines"], a["handles"],
-                a["keys"], a["selected"], a["point"], a["label"], *self.vel.artists,
-                *self.acc.artists, a["u_cursor"], a["basis_dots"], *a["bars"], *a["bar_text"]]
+                a["keys"], a["selected"], a["point"], *self.vel.artists, *self.acc.artists,
+                a["u_cursor"], a["basis_dots"], *a["bars"]]
 
     def _build_controls(self) -> list:
         n = self.times.size
@@ -621,8 +652,6 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
         a["handles"].set_data(handles[:, 0], handles[:, 1])
         value = float(curve(t))
         a["point"].set_data([t], [value])
-        a["label"].set_text(f"segment {i}: t = {t:.2f} in [{times[i]:.2f}, {times[i + 1]:.2f}]"
-                            f", u = {u:.2f}, P = {value:.3f}")
         samples = plot.PiecewiseSamples(times, SAMPLES)
         gapped_t = samples.gapped_times
         self.vel.set_data(gapped_t, samples.gapped(curve.derivative(samples.times, 1)))
@@ -652,7 +681,19 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
             bar.set_y(bottom)
             bar.set_height(height)
             text.set_position((bar.get_x() + bar.get_width() / 2, max(bottom, bottom + height)))
-            text.set_text(_num(height, 2))
+
+    def caption(self) -> str:
+        times, i, u = self.times, self.segment, self.u
+        t = times[i] + u * (times[i + 1] - times[i])
+        return (f"segment {i}: t = {t:.2f} in [{times[i]:.2f}, {times[i + 1]:.2f}], "
+                f"u = {u:.2f}, P = {float(self.curve(t)):.3f}")
+
+    def captions(self) -> list:
+        terms = curves.hermite_basis(self.u) * self.segment_geometry()
+        heights = np.append(terms, terms.sum())
+        bars = [(text, _num(height, 2)) for text, height in zip(self.artists["bar_text"],
+                                                              heights, strict=True)]
+        return [(self.artists["label"], self.caption()), *bars]
 
     def _matrix_html(self, u: float, value: float) -> str:
         """``[u^3, u^2, u, 1] @ M @ [P0, P0', P1, P1']`` with numbers (M from the core)."""
@@ -671,11 +712,17 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
                     f"border-right:1px solid #444;margin:0 3px'>{body}</table>")
 
         names = ["P<sub>0</sub>", "hP'<sub>0</sub>", "P<sub>1</sub>", "hP'<sub>1</sub>"]
+        terms = curves.hermite_basis(u) * self.segment_geometry()
+        sums = " + ".join(_num(term) for term in terms)
         left = table([[_num(x) for x in row]])
         middle = table([[f"{int(x):d}" for x in r] for r in matrix])
         right = table([[f"{name} = {_num(x)}"] for name, x in zip(names, column, strict=True)])
         return (
             "<div style='font-family:monospace;font-size:11px'>"
+            f"<b>{html.escape(self.caption())}</b><br>"
+            f"P<sub>0</sub>H<sub>0</sub> + hP'<sub>0</sub>H<sub>1</sub> + "
+            f"hP'<sub>1</sub>H<sub>2</sub> + P<sub>1</sub>H<sub>3</sub> = {sums} = "
+            f"{_num(terms.sum())}<br>"
             "<b>matrix form</b> [u<sup>3</sup> u<sup>2</sup> u 1] &middot; M &middot; G<br>"
             f"<div style='display:flex;align-items:center'>{left}{middle}{right}</div>"
             f"= {_num(product)} &nbsp; (curve: P(t) = {_num(value)})<br>"
@@ -729,6 +776,7 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
         self.tension = self.continuity = self.bias = 0.0
         self.reach = 0.35 * float(np.min(np.diff(self.times)))
         self.curve = curve
+        self.readout = widgets.HTML()
         with plot.lesson_style():
             moving = self._build()
         rows = self._build_controls()
@@ -763,8 +811,7 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
         a["keys"] = ax.plot([], [], "o", color=COLORS["key"], markersize=7, zorder=6)[0]
         a["selected"] = ax.plot([], [], "o", markerfacecolor="none", markeredgecolor="black",
                                 markersize=12, zorder=6)[0]
-        a["label"] = ax.text(0.01, 0.97, "", transform=ax.transAxes, va="top", fontsize=7.5,
-                             bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"})
+        a["label"] = self._caption_text(ax)
         fig.legend(handles=[a["curve"], a["chords"], a["reference"], a["uniform"]],
                    loc="upper right", bbox_to_anchor=(0.985, 0.995), ncols=4, fontsize=6.5,
                    frameon=False)
@@ -775,7 +822,7 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
             panel.cursor.set_visible(False)
         self.axes = {"curve": ax, "velocity": vel, "acceleration": acc}
         return [a["uniform"], a["reference"], a["chords"], a["curve"], a["outgoing"],
-                a["incoming"], a["keys"], a["selected"], a["label"], *self.vel.artists,
+                a["incoming"], a["keys"], a["selected"], *self.vel.artists,
                 *self.acc.artists]
 
     def _build_controls(self) -> list:
@@ -796,7 +843,7 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
         hint = widgets.HTML("<i style='color:#666'>drag the keys with the mouse (time and "
                             "value)</i>")
         return [widgets.HBox([widgets.VBox([widgets.HBox([key, uniform]), time, hint]),
-                              widgets.VBox([tension, continuity, bias])])]
+                              widgets.VBox([tension, continuity, bias])]), self.readout]
 
     # -- state ------------------------------------------------------------------------------
     def _apply(self, times=None, values=None) -> None:
@@ -860,6 +907,19 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
             self._show_on("time", float(self.times[index]))
 
     # -- drawing ----------------------------------------------------------------------------
+    def caption(self) -> str:
+        times, values, k, curve = self.times, self.values, self.key, self.curve
+        text = (f"key {k} at t = {times[k]:.2f}:  P'{k} = ({values[k + 1]:.2f} - "
+                f"{values[k - 1]:.2f}) / ({times[k + 1]:.2f} - {times[k - 1]:.2f}) = "
+                f"{float(curves.catmull_rom_tangents(times, values)[k]):.3f}")
+        if not self.tension == self.continuity == self.bias == 0.0:
+            text += (f"\nKochanek-Bartels tangents: in {float(curve.incoming_tangents[k]):.3f},"
+                     f" out {float(curve.outgoing_tangents[k]):.3f}")
+        return text
+
+    def captions(self) -> list:
+        return [(self.artists["label"], self.caption())]
+
     def update(self, full: bool = False) -> None:
         """Redraw the curve, its tangent arrows and chords, references and derivatives."""
         curve, times, values, a = self.curve, self.times, self.values, self.artists
@@ -885,14 +945,8 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
         a["incoming"].set_UVC(np.full(times.size - 1, r), r * incoming[1:])
         a["keys"].set_data(times, values)
         a["selected"].set_data([times[self.key]], [values[self.key]])
-        k = self.key
-        a["label"].set_text(
-            f"key {k} at t = {times[k]:.2f}:  $P'_{{{k}}}$ = ({values[k + 1]:.2f} - {values[k - 1]:.2f})"
-            f" / ({times[k + 1]:.2f} - {times[k - 1]:.2f}) = "
-            f"{float(curves.catmull_rom_tangents(times, values)[k]):.3f}"
-            + ("" if classic else f"\nKochanek-Bartels: out {float(outgoing[k]):.3f}, "
-               f"in {float(incoming[k]):.3f}")
-        )
+        self.readout.value = (f"<div style='font-family:monospace;font-size:12px'>"
+                              f"{html.escape(self.caption()).replace(chr(10), '<br>')}</div>")
         samples = plot.PiecewiseSamples(times, SAMPLES)
         self.vel.set_data(samples.gapped_times, samples.gapped(curve.derivative(samples.times)))
         self.acc.set_data(samples.gapped_times,
@@ -938,6 +992,7 @@ class PolynomialExplorer(_FigureExplorer):
     """
 
     figsize = (7.6, 5.0)
+    VALUE_LIMITS = (-1.2, 2.2)
 
     def __init__(self, count: int = 7, max_count: int = 15, spacing: str = "equal",
                  interval: tuple[float, float] = (-1.0, 1.0)):
@@ -952,6 +1007,7 @@ class PolynomialExplorer(_FigureExplorer):
         self.count, self.spacing = int(count), spacing
         self.grid = np.linspace(low, high, SAMPLES)
         self._set_keys()
+        self.readout = widgets.HTML()
         with plot.lesson_style():
             moving = self._build()
         count_slider = _int_slider("number of keys", self.count, 2, max_count)
@@ -960,7 +1016,7 @@ class PolynomialExplorer(_FigureExplorer):
             style={"button_width": "110px"})
         self._control("count", count_slider, self._on_change)
         self._control("spacing", spacing_buttons, self._on_change)
-        self._finish(moving, [widgets.HBox([count_slider, spacing_buttons])])
+        self._finish(moving, [widgets.HBox([count_slider, spacing_buttons, self.readout])])
 
     def key_times(self, count: int | None = None, spacing: str | None = None) -> np.ndarray:
         """Equally spaced keys, or Chebyshev points ``(a+b)/2 - (b-a)/2 cos(k pi/(n-1))``.
@@ -996,18 +1052,28 @@ class PolynomialExplorer(_FigureExplorer):
                                    linewidth=1.2, label="Catmull-Rom (local)")[0]
         a["curve"] = ax.plot([], [], color=COLORS["curve"], label="polynomial (global)")[0]
         a["keys"] = ax.plot([], [], "o", color=COLORS["key"], markersize=5, zorder=6)[0]
-        a["label"] = ax.text(0.5, 0.97, "", transform=ax.transAxes, va="top", ha="center",
-                             fontsize=8,
-                             bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"})
+        a["label"] = self._caption_text(ax, 0.5, 0.97, ha="center", fontsize=8)
         ax.legend(loc="lower center", ncols=3)
         ax.set_xlim(*plot.padded_limits(*self.interval, 0.03))
-        ax.set_ylim(-0.6, 1.6)
+        # fixed limits: the swings of many keys leave the frame (the readout gives the size)
+        ax.set_ylim(*self.VALUE_LIMITS)
         self.vel = plot.DerivativeAxes(vel, colors=(COLORS["curve"], COLORS["tangent"]),
                                        labels=("polynomial", "Catmull-Rom"),
                                        linestyles=("-", "--"), key_times=self.times)
         self.vel.cursor.set_visible(False)
+        vel.set_yscale("symlog", linthresh=2.0)  # slopes grow from ~1 to ~500 with the keys
+        vel.set_ylim(-1000.0, 1000.0)
+        vel.set_ylabel("velocity (symlog)", fontsize=8, labelpad=1)
+        vel.legend(loc="upper center", ncols=2)
         self.axes = {"curve": ax, "velocity": vel}
-        return [a["catmull_rom"], a["curve"], a["keys"], a["label"], *self.vel.artists]
+        return [a["catmull_rom"], a["curve"], a["keys"], *self.vel.artists]
+
+    def caption(self) -> str:
+        error = float(np.max(np.abs(self.polynomial(self.grid) - runge_function(self.grid))))
+        return f"{self.count} keys, degree {self.count - 1}: max |P(x) - f(x)| = {error:.3f}"
+
+    def captions(self) -> list:
+        return [(self.artists["label"], self.caption())]
 
     @guarded
     def _on_change(self, change) -> None:
@@ -1025,18 +1091,13 @@ class PolynomialExplorer(_FigureExplorer):
         a["curve"].set_data(x, poly)
         a["catmull_rom"].set_data(x, self.catmull_rom(x))
         a["keys"].set_data(self.times, self.values)
-        error = float(np.max(np.abs(poly - runge_function(x))))
-        a["label"].set_text(f"{self.count} keys, degree {self.count - 1}: "
-                            f"max |P(x) - f(x)| = {error:.3f}")
+        self.readout.value = f"<div style='font-family:monospace'>{self.caption()}</div>"
         samples = plot.PiecewiseSamples(self.times, SAMPLES)
         velocity = np.column_stack([self.polynomial.derivative(samples.times),
                                     self.catmull_rom.derivative(samples.times)])
         self.vel.set_data(samples.gapped_times, samples.gapped(velocity))
         self.vel.keys.set_times(self.times)
-        changed = plot.fit_limits(self.axes["curve"], y=np.append(poly, [-0.2, 1.1]),
-                                  shrink=0.3)
-        changed |= self.vel.fit()
-        self._draw(full or changed)
+        self._draw(full)
 
 
 def polynomial_explorer(count: int = 7, max_count: int = 15,
@@ -1062,12 +1123,13 @@ class BezierExplorer(_MouseDrag, _FigureExplorer):
         self.curve = curves.Bezier(self.points)
         self.u = float(check_parameter("u", u))
         self.grid = np.linspace(0.0, 1.0, SAMPLES)
+        self.readout = widgets.HTML()
         with plot.lesson_style():
             moving = self._build()
         slider = _float_slider("u", self.u, 0.0, 1.0, 0.01)
         self._control("u", slider, self._on_u)
         self._connect_mouse()
-        self._finish(moving, [slider])
+        self._finish(moving, [widgets.HBox([slider, self.readout])])
 
     def _build(self) -> list:
         fig = self.figure
@@ -1092,8 +1154,7 @@ class BezierExplorer(_MouseDrag, _FigureExplorer):
                                        **style)[0])
         a["point"] = ax.plot([], [], "o", color=COLORS["key"], markersize=8, zorder=6,
                              label="P(u)")[0]
-        a["label"] = ax.text(0.01, 0.99, "", transform=ax.transAxes, va="top", fontsize=7.5,
-                             bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"})
+        a["label"] = self._caption_text(ax, 0.01, 0.99)
         ax.legend(loc="lower right", fontsize=6.5)
         self._fit_plane(ax)
         for i in range(degree + 1):
@@ -1109,7 +1170,7 @@ class BezierExplorer(_MouseDrag, _FigureExplorer):
                                        labels=("dx/du", "dy/du"))
         vel.legend(loc="upper right", ncols=2)
         self.axes = {"curve": ax, "basis": basis, "velocity": vel}
-        return [a["curve"], *a["levels"], a["point"], a["label"], a["u_cursor"], a["weights"],
+        return [a["curve"], *a["levels"], a["point"], a["u_cursor"], a["weights"],
                 *self.vel.artists]
 
     def _fit_plane(self, ax) -> bool:
@@ -1122,6 +1183,14 @@ class BezierExplorer(_MouseDrag, _FigureExplorer):
             return
         self.u = float(change["new"])
         self.update()
+
+    def caption(self) -> str:
+        point = curves.de_casteljau(self.points, self.u)[-1][0]
+        return (f"u = {self.u:.2f}: P(u) = ({point[0]:.3f}, {point[1]:.3f})\n"
+                f"{self.curve.degree} levels of linear interpolation")
+
+    def captions(self) -> list:
+        return [(self.artists["label"], self.caption())]
 
     def _handles(self) -> list:
         return [("point", self.axes["curve"], self.points)]
@@ -1144,8 +1213,8 @@ class BezierExplorer(_MouseDrag, _FigureExplorer):
             line.set_data(level[:, 0], level[:, 1])
         point = levels[-1][0]
         a["point"].set_data([point[0]], [point[1]])
-        a["label"].set_text(f"u = {u:.2f}: P(u) = ({point[0]:.3f}, {point[1]:.3f})\n"
-                            f"{degree} levels of linear interpolation")
+        self.readout.value = (f"<div style='font-family:monospace'>"
+                              f"{html.escape(self.caption()).replace(chr(10), '; ')}</div>")
         a["u_cursor"].set_xdata([u, u])
         weights = [float(curves.bernstein(degree, i, u)) for i in range(degree + 1)]
         a["weights"].set_offsets(np.column_stack([np.full(degree + 1, u), weights]))
@@ -1400,6 +1469,8 @@ class LocalGlobalExplorer(_FigureExplorer):
         self.grid_u = np.linspace(0.0, 1.0, SAMPLES)
         self._samples_t = plot.PiecewiseSamples(self.times, SAMPLES)
         self.old = self.evaluate(self.original)
+        self.changes = dict.fromkeys(("catmull-rom", "polynomial", "bezier", "bspline"), "")
+        self.readout = widgets.HTML()
         with plot.lesson_style():
             moving = self._build()
         rows = self._build_controls()
@@ -1469,8 +1540,7 @@ class LocalGlobalExplorer(_FigureExplorer):
             keys = ax.plot([], [], "o", color=COLORS["key"], markersize=4.5, zorder=5)[0]
             ring = ax.plot([], [], "o", markerfacecolor="none", markeredgecolor="black",
                            markersize=10, zorder=6)[0]
-            label = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=7,
-                            bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"})
+            label = self._caption_text(ax, 0.02, 0.97, fontsize=7)
             panel = plot.DerivativeAxes(vel, key_times=(
                 self.old["bspline"]["knots"] if name == "bspline" else
                 () if name == "bezier" else self.times))
@@ -1482,7 +1552,7 @@ class LocalGlobalExplorer(_FigureExplorer):
             ax.set_ylim(*plot.padded_limits(self.original.min(), self.original.max(), 0.25))
             self.axes["curves"].append(ax)
             self.axes["velocities"].append(vel)
-            moving += [band, line, keys, ring, label, *panel.artists]
+            moving += [band, line, keys, ring, *panel.artists]
         return moving
 
     def _build_controls(self) -> list:
@@ -1496,7 +1566,7 @@ class LocalGlobalExplorer(_FigureExplorer):
         self.controls["reset"] = reset
         self._control("key", key, self._on_key)
         self._control("value", value, self._on_value)
-        return [widgets.HBox([key, value, reset])]
+        return [widgets.HBox([key, value, reset]), self.readout]
 
     @guarded
     def _on_key(self, change) -> None:
@@ -1538,11 +1608,11 @@ class LocalGlobalExplorer(_FigureExplorer):
                 x0, x1 = float(old["x"][moved].min()), float(old["x"][moved].max())
                 plot.set_span(a[f"{name}_band"], x0, x1)
                 everywhere = moved.mean() > 0.97
-                a[f"{name}_label"].set_text("changed: everywhere" if everywhere else
-                                            f"changed: {x0:.2f} < t < {x1:.2f}")
+                self.changes[name] = ("changed: everywhere" if everywhere else
+                                      f"changed: {x0:.1f} < t < {x1:.1f}")
             else:
                 plot.set_span(a[f"{name}_band"], None, None)
-                a[f"{name}_label"].set_text("unchanged")
+                self.changes[name] = "unchanged"
             panel = a[f"{name}_velocity"]
             panel.set_data(data["vx"], data["vy"])
             ax = self.axes["curves"][col]
@@ -1550,7 +1620,17 @@ class LocalGlobalExplorer(_FigureExplorer):
                                                              self.values]), shrink=0.3)
             changed |= plot.fit_limits(panel.axes, x=data["vx"],
                                        y=np.concatenate([data["vy"], old["vy"]]), shrink=0.3)
+        self.readout.value = (
+            f"<div style='font-family:monospace'>key {self.key} moved from "
+            f"{_num(self.original[self.key], 2)} to {_num(self.values[self.key], 2)}: "
+            + "; ".join(f"{title.split(' (')[0]} {self.changes[name].replace('<', '&lt;')}"
+                        for title, name in zip(self.TITLES, self.changes, strict=True))
+            + "</div>"
+        )
         self._draw(full or changed)
+
+    def captions(self) -> list:
+        return [(self.artists[f"{name}_label"], text) for name, text in self.changes.items()]
 
 
 def local_global_explorer(
@@ -1671,8 +1751,7 @@ class AvarsExplorer(_FigureExplorer):
         a["camera"] = Rectangle((0, 0), 6.0, 2.4, fill=False, edgecolor="#455a64",
                                 linestyle="--", linewidth=1.2, zorder=5)
         scene.add_patch(a["camera"])
-        a["clock"] = scene.text(0.01, 0.95, "", transform=scene.transAxes, va="top",
-                                fontsize=8)
+        a["clock"] = self._caption_text(scene, 0.01, 0.95, fontsize=8)
         self.timeline = {}
         names = list(DEFAULT_AVARS)
         grid_t = np.linspace(self.start, self.end, SAMPLES)
@@ -1693,7 +1772,7 @@ class AvarsExplorer(_FigureExplorer):
                 ax.set_xlabel("time t (s)", fontsize=7)
             self.timeline[name] = {"axes": ax, "curve": line, "cursor": cursor, "dot": dot}
             a[f"{name}_curve"], a[f"{name}_cursor"], a[f"{name}_dot"] = line, cursor, dot
-        moving = [*self.parts.values(), a["camera"], a["clock"]]
+        moving = [*self.parts.values(), a["camera"]]
         for entry in self.timeline.values():
             moving += [entry["curve"], entry["cursor"], entry["dot"]]
         self._draw_curves()
@@ -1769,13 +1848,15 @@ class AvarsExplorer(_FigureExplorer):
         self.parts["lamp"].set_facecolor((1.0, 0.96 - 0.3 * (1 - light), 0.6 * light + 0.2))
         a["camera"].set_x(state["camera"] - 3.0)
         a["camera"].set_y(-0.2)
-        a["clock"].set_text(f"t = {t:.2f} s")
         for name, entry in self.timeline.items():
             entry["cursor"].set_xdata([t, t])
             entry["dot"].set_data([t], [state[name]])
         del scene
         self.readout.value = self._state_html(t, state)
         self._draw(full)
+
+    def captions(self) -> list:
+        return [(self.artists["clock"], f"t = {self.t:.2f} s")]
 
     def _state_html(self, t: float, state: dict) -> str:
         units = {"x": " m", "y": " m", "angle": "&deg;", "squash": "", "light": "",

@@ -1,0 +1,75 @@
+"""The Keyframe Studio's latency: a time-slider change until the picture is finished.
+
+One step sets the studio's frame slider (as a browser message does), and the studio poses the
+mesh, renders the 3D view off-screen, encodes it for the image widget, moves both time cursors
+and blits the timeline figure. Target: median at or below 50 ms. The parts are timed too, and
+the notebook 10 key press (transform the original vertices, update the render model, render).
+
+The figure canvas is told that a front-end is connected (ipympl's "initialized" message), as in
+a browser: without one, ipympl also re-encodes the whole figure as a PNG on every blit for the
+notebook file, work a live page never asks for.
+"""
+
+from __future__ import annotations
+
+import os
+
+from ._harness import Latency, latency
+
+TARGET_MS = 50.0
+
+
+def _connected(figure) -> None:
+    canvas = figure.canvas
+    if hasattr(canvas, "_handle_message"):
+        canvas._handle_message(canvas, {"type": "initialized"}, [])
+
+
+def run(quick: bool = False) -> list[Latency]:
+    """Rows: slider -> finished render, its 3D and timeline parts, a notebook 10 key press."""
+    os.environ.setdefault("KFANIM_3D_BACKEND", "image")
+    from kfanim.studio import Studio
+    from kfanim.widgets.application import keypress_explorer
+
+    n = 12 if quick else 120
+    studio = Studio()
+    explorer = keypress_explorer()
+    try:
+        _connected(studio.figure)
+        last = studio.frame.max
+
+        def scrub(i: int) -> None:  # a new frame each step, jumping as a dragged slider does
+            studio.frame.value = (7 * i + 1) % (last + 1)
+
+        def scene_only(i: int) -> None:
+            studio.time = ((7 * i + 3) % (last + 1)) / studio.animation.fps
+            pose = studio.animation.pose(studio.time)
+            studio.mesh.transformed(pose[:3, :3], pose[:3, 3], out=studio._body_points)
+            studio.viewer.set_points(studio.body, studio._body_points)
+            studio.viewer.render()
+
+        def cursors_only(i: int) -> None:
+            x = ((7 * i + 5) % (last + 1)) / studio.animation.fps
+            for cursor in (studio.timeline_cursor, studio.graph_cursor):
+                cursor.set_xdata([x, x])
+            studio.blitter.update()
+
+        def key_press(i: int) -> None:
+            explorer.on_key({"type": "keydown", "key": "ArrowRight" if i % 8 < 4 else "ArrowLeft"})
+
+        return [
+            latency("studio: time slider -> 3D view + timeline", scrub, n=n, target_ms=TARGET_MS),
+            latency(
+                "studio: 3D view only (pose, render, encode)", scene_only, n=n, target_ms=TARGET_MS
+            ),
+            latency("studio: timeline cursors only (blit)", cursors_only, n=n, target_ms=TARGET_MS),
+            latency(
+                "notebook 10: key press -> render model + render",
+                key_press,
+                n=n,
+                target_ms=TARGET_MS,
+            ),
+        ]
+    finally:
+        studio.viewer.close()
+        explorer.viewer.close()
