@@ -1,4 +1,6 @@
-"""The command line: ``kfanim render OUT.gif [--animation FILE] [--mesh FILE] [--fps N] [--size WxH]``.
+"""The command line, ``kfanim render``.
+
+    kfanim render OUT.gif [--animation FILE] [--mesh FILE] [--fps N] [--size WxH]
 
 Renders an animation off-screen to a GIF or MP4 (by the suffix of OUT) with a progress bar on
 stderr; with no options it renders the bundled default animation on the bundled airplane.

@@ -39,12 +39,14 @@ __all__ = [
     "style_axes",
     "padded_limits",
     "fit_limits",
+    "set_limits",
     "PiecewiseSamples",
     "KeyLines",
     "axes_span",
     "set_span",
     "pixel_distance",
     "DerivativeAxes",
+    "inbetween_figure",
     "linear_figure",
     "hermite_basis_figure",
     "tangent_length_figure",
@@ -134,11 +136,11 @@ def new_figure(figsize: tuple[float, float] = (7.0, 4.5), **kwargs) -> Figure:
     """
     fig = Figure(figsize=figsize, **kwargs)
     try:
-        from ipympl.backend_nbagg import Canvas, FigureManager
+        from ipympl.backend_nbagg import FigureManager
     except ImportError:  # pragma: no cover - ipympl is a lessons dependency
         FigureCanvasAgg(fig)
         return fig
-    canvas = Canvas(fig)
+    canvas = _fast_canvas_class()(fig)
     with warnings.catch_warnings():  # ipympl's Toolbar passes traitlets an argument it warns on
         warnings.simplefilter("ignore", DeprecationWarning)
         FigureManager(canvas, 0)
@@ -158,6 +160,42 @@ def new_figure(figsize: tuple[float, float] = (7.0, 4.5), **kwargs) -> Figure:
 
     canvas.on_msg(_on_message)
     return fig
+
+
+@contextmanager
+def _fast_png():
+    """PNG encoding at zlib level 1 (about twice as fast; the frames are diffs, mostly 0)."""
+    from PIL import Image
+
+    original = Image.Image.save
+
+    def save(image, fp, format=None, **params):
+        params.setdefault("compress_level", 1)
+        return original(image, fp, format, **params)
+
+    Image.Image.save = save
+    try:
+        yield
+    finally:
+        Image.Image.save = original
+
+
+_FAST_CANVAS = None
+
+
+def _fast_canvas_class():
+    """ipympl's Canvas, encoding the frames it sends to the browser faster."""
+    global _FAST_CANVAS
+    if _FAST_CANVAS is None:
+        from ipympl.backend_nbagg import Canvas
+
+        class FastCanvas(Canvas):
+            def get_diff_image(self):
+                with _fast_png():
+                    return super().get_diff_image()
+
+        _FAST_CANVAS = FastCanvas
+    return _FAST_CANVAS
 
 
 def _static_figure(figsize: tuple[float, float], dpi: float = 100) -> Figure:
@@ -319,6 +357,17 @@ def fit_limits(
     return changed
 
 
+def set_limits(ax: Axes, x: ArrayLike | None = None, y: ArrayLike | None = None,
+               margin: float = 0.12) -> None:
+    """Fit the limits to the data now (e.g. to everything a slider can reach); later
+    ``fit_limits`` calls only grow or shrink them from there."""
+    for data, set_ in ((x, ax.set_xlim), (y, ax.set_ylim)):
+        found = None if data is None else _finite_range(data)
+        if found is not None:
+            set_(*padded_limits(*found, margin))
+    ax._kfanim_fitted = True
+
+
 class PiecewiseSamples:
     """Sample times that follow the key segments, for drawing functions that jump at keys.
 
@@ -452,10 +501,33 @@ def linear_figure(
             ax1.axvspan(times[index], times[index + 1], color=COLORS["shade"], alpha=0.4)
             ax1.plot([t], [line1(t)], "o", color=COLORS["segment"], zorder=6)
             ax1.annotate(f"segment {index}, u = {u:.2f}", (t, float(line1(t))),
-                         textcoords="offset points", xytext=(6, -12), fontsize=7)
+                         textcoords="offset points", xytext=(8, 6), fontsize=7)
             p = line2(t)
             ax2.plot(*keys[index:index + 2].T, color=COLORS["segment"], linewidth=3, alpha=0.6)
             ax2.plot([p[0]], [p[1]], "o", color=COLORS["segment"], zorder=6)
+    return fig
+
+
+def inbetween_figure(times: ArrayLike, values: ArrayLike, fps: float = 10.0,
+                     label: str = "avar") -> Figure:
+    """Key frames and in-betweens: the keys (red) and every frame at ``fps`` (small dots) on
+    the Catmull-Rom curve through the keys."""
+    curves = _curves()
+    times = np.asarray(times, dtype=float)
+    curve = curves.CatmullRom(times, values)
+    frames = np.arange(times[0], times[-1] + 0.5 / fps, 1.0 / fps)
+    grid = np.linspace(times[0], times[-1], 400)
+    with lesson_style():
+        fig = _static_figure((6.4, 2.6))
+        ax = fig.subplots()
+        ax.plot(grid, curve(grid), color=COLORS["curve"], linewidth=1.0, alpha=0.6)
+        ax.plot(frames, curve(frames), "o", color=COLORS["curve"], markersize=3,
+                label=f"in-betweens ({fps:g} frames per second)")
+        ax.plot(times, curve(times), "o", color=COLORS["key"], markersize=7, zorder=5,
+                label="key frames")
+        style_axes(ax, "Key frames are given; the frames in between are interpolated",
+                   "time t (s)", label)
+        ax.legend(loc="best")
     return fig
 
 
@@ -496,9 +568,10 @@ def tangent_length_figure(
             xy = curve(grid)
             color = cmap(j / max(1, len(scales) - 1) * 0.85)
             ax.plot(xy[:, 0], xy[:, 1], color=color, label=f"tangents x {scale:g}")
-        for point, tangent in zip(values, tangents, strict=True):
-            ax.annotate("", point + 0.25 * tangent, point,
-                        arrowprops={"arrowstyle": "->", "color": COLORS["tangent"]})
+        for k, (point, tangent) in enumerate(zip(values, tangents, strict=True)):
+            start = point if k < len(values) - 1 else point - 0.25 * tangent  # arrives at end
+            ax.annotate("", start + 0.25 * tangent, start,
+                        arrowprops={"arrowstyle": "->", "color": COLORS["tangent"], "lw": 1.5})
         _mark_keys(ax, values[:, 0], values[:, 1])
         style_axes(ax, "Longer tangents pull the curve further along them", "x", "y")
         ax.set_aspect("equal", adjustable="datalim")
@@ -664,7 +737,7 @@ class DerivativeAxes:
     def set_cursor(self, x: float) -> None:
         self.cursor.set_xdata([x, x])
 
-    def fit(self, x: ArrayLike | None = None) -> bool:
+    def fit(self, x: ArrayLike | None = None, shrink: float = 0.1) -> bool:
         ys = [line.get_ydata() for line in self.lines if line.get_visible()]
         y = np.concatenate([np.asarray(v, dtype=float) for v in ys]) if ys else None
-        return fit_limits(self.axes, x=x, y=y)
+        return fit_limits(self.axes, x=x, y=y, shrink=shrink)

@@ -1,11 +1,11 @@
 """Render an animation to a GIF or MP4 file, off-screen (view layer: pyvista, imageio).
 
 ``render_animation(animation, mesh, path)`` plays the animation on the mesh in one off-screen
-pyvista plotter and writes ``duration * fps`` frames (``animation.frame_times(fps)``: ``0, 1/fps, 2/fps, ...``):
-a GIF (imageio + Pillow) or an MP4 (imageio-ffmpeg, H.264) chosen by the file's suffix. The
-camera frames the whole motion, so the object never leaves the picture. The file is written
-to a temporary name in the same folder and renamed at the end: an interrupted render never
-leaves a half-written file under the requested name.
+pyvista plotter and writes ``duration * fps`` frames (``animation.frame_times(fps)``: the times
+``0, 1/fps, 2/fps, ...``): a GIF (imageio + Pillow) or an MP4 (imageio-ffmpeg, H.264), chosen by
+the file's suffix. The camera frames the whole motion, so the object never leaves the picture.
+The file is written to a temporary name in the same folder and renamed at the end: an
+interrupted render never leaves a half-written file under the requested name.
 
 Used by the studio's "Render" button and by the command line ``kfanim render OUT.gif``.
 """
@@ -166,7 +166,9 @@ def render_animation(
     size: tuple[int, int] = (640, 480),
     progress: Callable[[int, int], object] | None = None,
 ) -> Path:
-    """Write ``duration * fps`` frames (``animation.frame_times(fps)``) of ``animation`` on ``mesh`` to ``path``.
+    """Write ``duration * fps`` frames of ``animation`` on ``mesh`` to ``path``.
+
+    The frames are at ``animation.frame_times(fps)``: ``0, 1/fps, 2/fps, ...``.
 
     Parameters
     ----------

@@ -940,8 +940,8 @@ def slerp(q1: ArrayLike, q2: ArrayLike, u: ArrayLike) -> np.ndarray:
 
 def _slerp_pairs(q1: np.ndarray, q2: np.ndarray, u: np.ndarray, out: np.ndarray) -> None:
     """Slerp of key pairs (m, 4), each at its own ``u`` (m,), into ``out`` (m, 4)."""
-    a = np.ascontiguousarray(q1.T)  # (4, m): one contiguous row per component
-    b = np.ascontiguousarray(q2.T)
+    a = np.array(q1.T, order="C")  # (4, m): one contiguous row per component
+    b = np.array(q2.T, order="C")
     a /= np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3])
     b /= np.sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2] + b[3] * b[3])
     dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]

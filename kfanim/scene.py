@@ -250,9 +250,16 @@ class Viewer:
         """Three nested gimbal rings for Euler angles of ``order`` (see ``GimbalRig``)."""
         return GimbalRig(self, order=order, **options)
 
-    def add_title(self, text: str, font_size: int = 8) -> None:
-        """A caption at the top of the current sub-view."""
-        self.plotter.add_text(text, position="upper_edge", font_size=font_size, color="#333333")
+    def add_title(self, text: str, font_size: int = 8):
+        """A caption at the top of the current sub-view; change it with ``set_title``."""
+        return self.plotter.add_text(
+            text, position="upper_edge", font_size=font_size, color="#333333"
+        )
+
+    @staticmethod
+    def set_title(title, text: str) -> None:
+        """New text for a caption made by ``add_title``."""
+        title.set_text("upper_edge", text)
 
     def add_path(self, points: ArrayLike, color: str = COLORS["path"], width: float = 3.0):
         """A polyline (for example the path of the nose tip); returns its PolyData."""
@@ -301,11 +308,22 @@ class Viewer:
         return self._trame_widget
 
     def _make_trame_widget(self):
+        import sys
+
         from trame_pyvista.jupyter import show_trame
 
         _configure_trame_proxy()
         self._render_window()
-        return show_trame(self.plotter, mode="server", collapse_menu=True, add_menu=False)
+        # Server rendering needs no vtk-wasm; without this, launching the trame server starts a
+        # download of it (and prints a traceback into the cell when the machine is offline).
+        blocked = "trame.widgets.vtklocal" not in sys.modules
+        if blocked:
+            sys.modules["trame.widgets.vtklocal"] = None  # import -> ImportError, skipped
+        try:
+            return show_trame(self.plotter, mode="server", collapse_menu=True, add_menu=False)
+        finally:
+            if blocked:
+                del sys.modules["trame.widgets.vtklocal"]
 
     def _render_window(self) -> None:
         self.plotter.render_window.Render()

@@ -34,7 +34,7 @@ import pyvista as pv
 from . import plot, scene
 from .keyframes import Animation, KeyframeError, default_animation, loads_animation
 from .mesh import Mesh, default_mesh, load_mesh
-from .render import camera_for, motion_points, render_animation
+from .render import VIEW_DIRECTION, camera_for, motion_points, render_animation
 from .widgets._base import Explorer, guarded
 
 __all__ = [
@@ -188,7 +188,12 @@ class Studio(Explorer):
         return "position" if "position" in names else names[0]
 
     def _build_controls(self) -> None:
-        small = widgets.Layout(width="auto")
+        self._build_time_controls()
+        self._build_key_controls()
+        self._build_file_controls()
+
+    def _build_time_controls(self) -> None:
+        """Play, the frame slider and the clock; the onion skin and the path switch."""
         self.play = widgets.Play(
             value=0,
             min=0,
@@ -209,7 +214,33 @@ class Studio(Explorer):
         widgets.jslink((self.play, "value"), (self.frame, "value"))
         self.play.observe(self._on_play, names="value")
         self.frame.observe(self._on_frame, names="value")
-        self.clock = widgets.HTML(layout=widgets.Layout(width="150px"))
+        self.clock = widgets.HTML(layout=widgets.Layout(width="220px"))
+        self.ghost_every = widgets.FloatSlider(
+            value=0.0,
+            min=0.0,
+            max=2.0,
+            step=0.25,
+            description="ghosts every (s)",
+            style={"description_width": "initial"},
+            readout_format=".2f",
+        )
+        self.ghost_every.observe(self._on_ghosts, names="value")
+        self.show_path = widgets.Checkbox(
+            value=True, description="motion path", indent=False, layout=widgets.Layout(width="auto")
+        )
+        self.show_path.observe(self._on_show_path, names="value")
+        self.follow = widgets.Checkbox(
+            value=False,
+            description="follow",
+            indent=False,
+            layout=widgets.Layout(width="auto"),
+            tooltip="the camera follows the object (a close-up); off: the whole motion",
+        )
+        self.follow.observe(self._on_follow, names="value")
+
+    def _build_key_controls(self) -> None:
+        """Track and interpolation choosers, add and delete, the selected key's fields."""
+        small = widgets.Layout(width="auto")
         self.track_chooser = widgets.Dropdown(description="track", layout=small)
         self.track_chooser.observe(self._on_track, names="value")
         self.interpolation_chooser = widgets.Dropdown(
@@ -239,20 +270,9 @@ class Studio(Explorer):
         ]
         for key_field in self.key_fields:
             key_field.observe(self._on_key_value, names="value")
-        self.ghost_every = widgets.FloatSlider(
-            value=0.0,
-            min=0.0,
-            max=2.0,
-            step=0.25,
-            description="ghosts every (s)",
-            style={"description_width": "initial"},
-            readout_format=".2f",
-        )
-        self.ghost_every.observe(self._on_ghosts, names="value")
-        self.show_path = widgets.Checkbox(
-            value=True, description="motion path", indent=False, layout=small
-        )
-        self.show_path.observe(self._on_show_path, names="value")
+
+    def _build_file_controls(self) -> None:
+        """Load and save the animation, load a mesh, the bundled default, render a file."""
         self.animation_upload = widgets.FileUpload(
             accept=".json", multiple=False, description="Load animation"
         )
@@ -345,29 +365,53 @@ class Studio(Explorer):
             smooth=False,
             color=plot.COLORS["key"],
             render_points_as_spheres=True,
-            point_size=9,
+            point_size=7,
         )
         self._frame_camera()
 
     def _layout(self) -> widgets.Widget:
+        def row(*children) -> widgets.HBox:
+            return widgets.HBox(
+                list(children), layout=widgets.Layout(flex_flow="row wrap", align_items="center")
+            )
+
         self.figure.canvas.layout = widgets.Layout(width="auto")
-        transport = widgets.HBox([self.play, self.frame, self.clock])
-        tracks = widgets.HBox(
-            [self.track_chooser, self.interpolation_chooser, self.add_button, self.delete_button]
+        box = widgets.VBox(
+            [
+                row(self.viewer.widget, self.figure.canvas),
+                row(
+                    self.play, self.frame, self.clock, self.ghost_every, self.show_path, self.follow
+                ),
+                row(
+                    self.track_chooser,
+                    self.interpolation_chooser,
+                    self.add_button,
+                    self.delete_button,
+                ),
+                row(self.key_label, self.key_time, *self.key_fields),
+                row(
+                    self.animation_upload,
+                    self.download,
+                    self.mesh_upload,
+                    self.default_button,
+                    self.render_format,
+                    self.render_button,
+                    self.render_progress,
+                    self.render_link,
+                ),
+                self.status,
+            ]
         )
-        key = widgets.HBox([self.key_label, self.key_time, *self.key_fields])
-        look = widgets.HBox([self.ghost_every, self.show_path])
-        files = widgets.HBox(
-            [self.animation_upload, self.download, self.mesh_upload, self.default_button]
-        )
-        render = widgets.HBox(
-            [self.render_format, self.render_button, self.render_progress, self.render_link]
-        )
-        left = widgets.VBox([self.viewer.widget, look, files, render])
-        right = widgets.VBox([self.figure.canvas, transport, tracks, key])
-        box = widgets.VBox([widgets.HBox([left, right]), self.status])
         box.add_class("kfanim-studio")
         return box
+
+    def _follow(self, position: np.ndarray) -> None:
+        """A close-up: the camera at a fixed offset from the object's position."""
+        camera = self.viewer.plotter.camera
+        offset = np.asarray(VIEW_DIRECTION) / np.linalg.norm(VIEW_DIRECTION)
+        camera.focal_point = tuple(position)
+        camera.position = tuple(position + 4.6 * self.mesh.radius * offset)
+        camera.up = (0.0, 1.0, 0.0)
 
     def _frame_camera(self) -> None:
         """Point the camera at the whole motion (all frames and the dense path)."""
@@ -585,6 +629,8 @@ class Studio(Explorer):
         pose = self.animation.pose(self.time)
         self.mesh.transformed(pose[:3, :3], pose[:3, 3], out=self._body_points)
         self.viewer.set_points(self.body, self._body_points)
+        if self.follow.value:
+            self._follow(pose[:3, 3])
         self.viewer.plotter.renderer.reset_camera_clipping_range()
         self.viewer.render()
         for cursor in (self.timeline_cursor, self.graph_cursor):
@@ -833,6 +879,12 @@ class Studio(Explorer):
     @guarded
     def _on_ghosts(self, change) -> None:
         self._update_ghosts()
+        self._show_time()
+
+    @guarded
+    def _on_follow(self, change) -> None:
+        if not change["new"]:
+            self._frame_camera()
         self._show_time()
 
     @guarded

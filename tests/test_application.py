@@ -295,9 +295,9 @@ def test_letter_keys_nudge_the_rotation_about_the_object_axes(explorer):
     expected = kf.default_mesh().vertices @ (pose[:3, :3] @ nudge).T + pose[:3, 3]
     np.testing.assert_allclose(points_of(explorer), expected, atol=1e-12)
     assert not np.allclose(points_of(explorer), before)
-    for key in ("w", "q", "e", "s", "a"):  # each undone by its partner, in another order
-        explorer.on_key({"type": "keydown", "key": key})
-    assert np.allclose(explorer.nudge, np.eye(3)) is False  # turns do not commute in general
+    explorer.on_key({"type": "keydown", "key": "w"})  # then pitch, about the turned x axis
+    turns = Rotation.from_euler("y", -10, degrees=True) * Rotation.from_euler("x", 10, degrees=True)
+    np.testing.assert_allclose(explorer.nudge, turns.as_matrix(), atol=1e-12)
     explorer.on_key({"type": "keydown", "key": "r"})
     np.testing.assert_allclose(explorer.nudge, np.eye(3))
     np.testing.assert_allclose(points_of(explorer), before, atol=1e-12)

@@ -624,3 +624,22 @@ def test_import_kfanim_exports_the_keyframes_api():
         "Samples",
     ):
         assert getattr(kf, name) is getattr(kf.keyframes, name)
+
+
+def test_the_benchmark_compares_like_with_like():
+    """bench_keyframes: every track kind, and the per-frame loop computes what sample() does."""
+    from benchmarks import bench_keyframes
+
+    animation = bench_keyframes.benchmark_animation(duration=10.0)
+    interpolations = {track.interpolation for track in animation.tracks.values()}
+    assert interpolations == set(
+        Track.INTERPOLATIONS["vector"] + Track.INTERPOLATIONS["orientation"]
+    )
+    assert all(len(track) == bench_keyframes.KEYS for track in animation.tracks.values())
+    assert animation.frame_times(bench_keyframes.FPS).size == 600
+    times, poses, avars = bench_keyframes.per_frame(animation, 2.0)
+    samples = animation.sample(2.0)
+    np.testing.assert_array_equal(times, samples.times)
+    np.testing.assert_allclose(poses, samples.poses, atol=1e-12)
+    for name, values in samples.avars.items():
+        np.testing.assert_allclose([frame[name] for frame in avars], values, atol=1e-12)

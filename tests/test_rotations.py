@@ -741,3 +741,15 @@ def test_benchmark_quick_run_gives_well_formed_rows():
         assert row.kfanim_s > 0 and row.reference_s > 0
         assert np.isfinite(row.ratio)
     assert {row.target for row in rows} == {1.0, 3.0}
+
+
+def test_slerp_single_pair_stack_matches_scipy():
+    """A stack of one key pair (shape (1, 4)) must work: it once hit a read-only view."""
+    from scipy.spatial.transform import Rotation, Slerp
+
+    q1 = np.array([[1.0, 0.0, 0.0, 0.0]])
+    q2 = kf.quat_from_axis_angle([0.0, 0.0, 1.0], 1.0)[None]
+    got = kf.slerp(q1, q2, np.array([0.3]))
+    keys = Rotation.from_quat(np.concatenate([q1, q2])[:, [1, 2, 3, 0]])
+    want = Slerp([0.0, 1.0], keys)([0.3]).as_matrix()
+    np.testing.assert_allclose(kf.quat_to_matrix(got), want, atol=1e-12)

@@ -70,7 +70,7 @@ def test_opens_offline_on_the_bundled_animation_and_mesh(studio):
     assert studio.play.max == studio.frame.max == round(studio.animation.duration * fps)
     assert list(studio.track_chooser.options) == list(studio.animation.tracks)
     assert studio.track_name == "position"
-    assert studio.viewer.widget in studio.view.children[0].children[0].children
+    assert studio.viewer.widget in studio.view.children[0].children
     np.testing.assert_allclose(studio.body.points, posed(studio.mesh, studio.animation.pose(0.0)))
     assert studio.snapshot_png().startswith(b"\x89PNG")
     assert "Keyframe Studio" in repr(studio)
@@ -436,3 +436,13 @@ def test_helpers():
     assert list(st.ghost_times(6.0, 0.0)) == []
     assert len(st.ghost_times(6.0, 0.01, limit=16)) == 16
     assert list(st.ghost_times(2.0, 0.5)) == [0, 0.5, 1.0, 1.5, 2.0]
+
+
+def test_follow_puts_the_camera_on_the_object_and_back(studio):
+    overview = studio.viewer.plotter.camera.position
+    studio.follow.value = True
+    studio.frame.value = 75
+    position = studio.animation.pose(2.5)[:3, 3]
+    np.testing.assert_allclose(studio.viewer.plotter.camera.focal_point, position, atol=1e-9)
+    studio.follow.value = False
+    np.testing.assert_allclose(studio.viewer.plotter.camera.position, overview, atol=1e-9)

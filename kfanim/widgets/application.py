@@ -588,7 +588,7 @@ class KeyPressExplorer(Explorer):
     """
 
     def __init__(
-        self, transform: Callable, mesh=None, animation=None, step_degrees=10.0, size=(480, 330)
+        self, transform: Callable, mesh=None, animation=None, step_degrees=10.0, size=(640, 320)
     ) -> None:
         super().__init__()
         from .. import keyframes, scene
@@ -606,27 +606,41 @@ class KeyPressExplorer(Explorer):
         self.last_action = ""
         self._syncing = False
         # The image backend: the picture is a DOM element that takes focus and key presses.
-        self.viewer = scene.Viewer(size=size, backend_name="image")
+        # Two views of one render model: the whole flight, and a close-up that follows it.
+        self.viewer = scene.Viewer(size=size, shape=(1, 2), backend_name="image")
+        self.viewer.subplot(0)
         self.render_model = self.viewer.add_mesh(self.original)
-        self.viewer.add_path(
-            np.asarray(self.animation.pose(np.linspace(0.0, self.animation.duration, 200)))[
-                :, :3, 3
-            ],
-            width=2.0,
-        )
-        self._frame_camera()
+        times = np.linspace(0.0, max(self.animation.duration, 1e-9), 200)
+        self.viewer.add_path(np.asarray(self.animation.pose(times))[:, :3, 3], width=2.0)
+        self.viewer.add_title("the whole flight", font_size=9)
+        self._frame_overview(times)
+        self.viewer.subplot(1)
+        self.viewer.add_mesh(self.render_model)
+        self.axes = self.viewer.add_object_axes(length=0.6 * self.original.radius)
+        self.viewer.add_title("close-up: the columns of R", font_size=9)
+        self.viewer.subplot(0)
         self._build_widgets()
         self.update()
         self.show_info("Point at the picture, then press keys (see the table).")
 
-    def _frame_camera(self) -> None:
+    def _frame_overview(self, times: np.ndarray) -> None:
         from ..render import camera_for, motion_points
 
-        times = np.linspace(0.0, max(self.animation.duration, 1e-9), 200)
         extent = motion_points(self.animation, self.original, times)
         width, height = self.viewer.size
-        position, focus = camera_for(extent, aspect=width / height)
-        self.viewer.look_at(position=position, focus=focus)
+        position, focus = camera_for(extent, aspect=width / 2 / height)
+        self.viewer.look_at(position=position, focus=focus, all_views=False)
+
+    def _follow(self, t: np.ndarray) -> None:
+        """Put the close-up camera at a fixed offset from the object's position ``t``."""
+        from ..render import VIEW_DIRECTION
+
+        camera = self.viewer.plotter.renderers[1].camera
+        offset = np.asarray(VIEW_DIRECTION) / np.linalg.norm(VIEW_DIRECTION)
+        camera.focal_point = tuple(t)
+        camera.position = tuple(t + 4.6 * self.original.radius * offset)
+        camera.up = (0.0, 1.0, 0.0)
+        self.viewer.plotter.renderers[1].reset_camera_clipping_range()
 
     def _build_widgets(self) -> None:
         from ipyevents import Event
@@ -679,6 +693,9 @@ class KeyPressExplorer(Explorer):
                 f"{self.original.vertices.shape}"
             )
         self.viewer.set_points(self.render_model, points)
+        self.axes.update(R, t)
+        self._follow(t)
+        self.viewer.plotter.renderers[0].reset_camera_clipping_range()
         self.viewer.render()
 
     def _set_time(self, time: float) -> None:

@@ -21,6 +21,7 @@ import html
 from contextlib import contextmanager
 
 import ipywidgets as widgets
+import matplotlib.ticker
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -288,7 +289,7 @@ class LinearExplorer(_FigureExplorer):
     the keys (linear interpolation is C0, not C1).
     """
 
-    figsize = (8.0, 4.9)
+    figsize = (7.4, 4.6)
 
     def __init__(self, times: ArrayLike, values: ArrayLike, points: ArrayLike, t: float):
         super().__init__()
@@ -421,7 +422,7 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
     ``[u^3, u^2, u, 1] @ M @ G`` is shown as numbers next to the controls.
     """
 
-    figsize = (8.4, 5.6)
+    figsize = (7.8, 5.2)
 
     def __init__(self, times, values, tangents, segment: int = 1, u: float = 0.4,
                  tangent_scale: float = 1.0):
@@ -758,7 +759,7 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
     acceleration (jumps at the keys: not C2).
     """
 
-    figsize = (8.0, 5.4)
+    figsize = (7.4, 5.0)
 
     def __init__(self, times, values, key: int = 2):
         super().__init__()
@@ -786,7 +787,7 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
     def _build(self) -> list:
         fig = self.figure
         grid = fig.add_gridspec(3, 1, height_ratios=[2.0, 0.9, 0.9], hspace=0.35, left=0.08,
-                                right=0.98, top=0.94, bottom=0.08)
+                                right=0.98, top=0.9, bottom=0.08)
         ax = plot.style_axes(fig.add_subplot(grid[0]), "Catmull-Rom / Kochanek-Bartels", None,
                              "P(t)")
         vel = plot.style_axes(fig.add_subplot(grid[1], sharex=ax), None, None, "velocity")
@@ -909,7 +910,7 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
     # -- drawing ----------------------------------------------------------------------------
     def caption(self) -> str:
         times, values, k, curve = self.times, self.values, self.key, self.curve
-        text = (f"key {k} at t = {times[k]:.2f}:  P'{k} = ({values[k + 1]:.2f} - "
+        text = (f"key {k} at t = {times[k]:.2f}:  $P'_{{{k}}}$ = ({values[k + 1]:.2f} - "
                 f"{values[k - 1]:.2f}) / ({times[k + 1]:.2f} - {times[k - 1]:.2f}) = "
                 f"{float(curves.catmull_rom_tangents(times, values)[k]):.3f}")
         if not self.tension == self.continuity == self.bias == 0.0:
@@ -945,8 +946,9 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
         a["incoming"].set_UVC(np.full(times.size - 1, r), r * incoming[1:])
         a["keys"].set_data(times, values)
         a["selected"].set_data([times[self.key]], [values[self.key]])
-        self.readout.value = (f"<div style='font-family:monospace;font-size:12px'>"
-                              f"{html.escape(self.caption()).replace(chr(10), '<br>')}</div>")
+        text = html.escape(self.caption()).replace(chr(10), "<br>")
+        text = text.replace(f"$P&#x27;_{{{self.key}}}$", f"P&#x27;<sub>{self.key}</sub>")
+        self.readout.value = f"<div style='font-family:monospace;font-size:12px'>{text}</div>"
         samples = plot.PiecewiseSamples(times, SAMPLES)
         self.vel.set_data(samples.gapped_times, samples.gapped(curve.derivative(samples.times)))
         self.acc.set_data(samples.gapped_times,
@@ -991,7 +993,7 @@ class PolynomialExplorer(_FigureExplorer):
     velocity of both.
     """
 
-    figsize = (7.6, 5.0)
+    figsize = (7.2, 4.6)
     VALUE_LIMITS = (-1.2, 2.2)
 
     def __init__(self, count: int = 7, max_count: int = 15, spacing: str = "equal",
@@ -1061,8 +1063,11 @@ class PolynomialExplorer(_FigureExplorer):
                                        labels=("polynomial", "Catmull-Rom"),
                                        linestyles=("-", "--"), key_times=self.times)
         self.vel.cursor.set_visible(False)
-        vel.set_yscale("symlog", linthresh=2.0)  # slopes grow from ~1 to ~500 with the keys
+        vel.set_yscale("symlog", linthresh=1.0)  # slopes grow from ~1 to ~500 with the keys
         vel.set_ylim(-1000.0, 1000.0)
+        ticks = [-1000, -100, -10, -1, 0, 1, 10, 100, 1000]
+        vel.set_yticks(ticks, [str(tick) for tick in ticks])
+        vel.yaxis.set_minor_locator(matplotlib.ticker.NullLocator())
         vel.set_ylabel("velocity (symlog)", fontsize=8, labelpad=1)
         vel.legend(loc="upper center", ncols=2)
         self.axes = {"curve": ax, "velocity": vel}
@@ -1115,7 +1120,7 @@ class BezierExplorer(_MouseDrag, _FigureExplorer):
     control points, and the velocity ``dP/du`` (smooth: one polynomial, no keys inside).
     """
 
-    figsize = (8.2, 5.0)
+    figsize = (7.6, 4.6)
 
     def __init__(self, points: ArrayLike, u: float = 0.4):
         super().__init__()
@@ -1243,7 +1248,7 @@ class BSplineExplorer(_MouseDrag, _FigureExplorer):
     continuous), and each repetition of a knot takes one order of continuity away.
     """
 
-    figsize = (8.4, 5.4)
+    figsize = (7.6, 5.0)
 
     def __init__(self, points: ArrayLike, degree: int = 3):
         super().__init__()
@@ -1448,7 +1453,7 @@ class LocalGlobalExplorer(_FigureExplorer):
     velocities (dP/dt, or dy/du for the two parametric curves), before and after.
     """
 
-    figsize = (9.6, 4.8)
+    figsize = (9.0, 4.5)
     TITLES = ("Catmull-Rom (local)", "polynomial (global)", "Bezier (global)",
               "cubic B-spline (local support)")
 
@@ -1470,6 +1475,7 @@ class LocalGlobalExplorer(_FigureExplorer):
         self._samples_t = plot.PiecewiseSamples(self.times, SAMPLES)
         self.old = self.evaluate(self.original)
         self.changes = dict.fromkeys(("catmull-rom", "polynomial", "bezier", "bspline"), "")
+        self._reach_key = None
         self.readout = widgets.HTML()
         with plot.lesson_style():
             moving = self._build()
@@ -1516,7 +1522,7 @@ class LocalGlobalExplorer(_FigureExplorer):
     def _build(self) -> list:
         fig = self.figure
         grid = fig.add_gridspec(2, 4, height_ratios=[1.6, 1.0], hspace=0.38, wspace=0.28,
-                                left=0.045, right=0.99, top=0.93, bottom=0.1)
+                                left=0.06, right=0.99, top=0.93, bottom=0.1)
         a = self.artists
         self.axes = {"curves": [], "velocities": []}
         moving = []
@@ -1549,7 +1555,6 @@ class LocalGlobalExplorer(_FigureExplorer):
             a[f"{name}_keys"], a[f"{name}_ring"], a[f"{name}_label"] = keys, ring, label
             a[f"{name}_velocity"] = panel
             ax.set_xlim(*plot.padded_limits(self.times[0], self.times[-1], 0.04))
-            ax.set_ylim(*plot.padded_limits(self.original.min(), self.original.max(), 0.25))
             self.axes["curves"].append(ax)
             self.axes["velocities"].append(vel)
             moving += [band, line, keys, ring, *panel.artists]
@@ -1557,8 +1562,8 @@ class LocalGlobalExplorer(_FigureExplorer):
 
     def _build_controls(self) -> list:
         n = self.times.size
-        low, high, step = _span_range(self.original, self.original.min(), self.original.max(),
-                                      room=1.5)
+        low, high = self.original.min() - 0.6, self.original.max() + 1.2
+        step = 0.01
         key = _dropdown("key", [(f"key {i}", i) for i in range(n)], self.key)
         value = _float_slider("its value", self.values[self.key], low, high, step)
         reset = widgets.Button(description="reset keys", layout=widgets.Layout(width="110px"))
@@ -1594,7 +1599,7 @@ class LocalGlobalExplorer(_FigureExplorer):
     def update(self, full: bool = False) -> None:
         """Evaluate the four curves, shade where they changed, redraw."""
         new, a = self.evaluate(self.values), self.artists
-        changed = False
+        changed = self._fit_reach() if self._reach_key != self.key else False
         scale = 1e-9 * (1.0 + float(np.max(np.abs(self.values))))
         for col, name in enumerate(("catmull-rom", "polynomial", "bezier", "bspline")):
             data, old = new[name], self.old[name]
@@ -1616,10 +1621,8 @@ class LocalGlobalExplorer(_FigureExplorer):
             panel = a[f"{name}_velocity"]
             panel.set_data(data["vx"], data["vy"])
             ax = self.axes["curves"][col]
-            changed |= plot.fit_limits(ax, y=np.concatenate([data["y"], old["y"],
-                                                             self.values]), shrink=0.3)
-            changed |= plot.fit_limits(panel.axes, x=data["vx"],
-                                       y=np.concatenate([data["vy"], old["vy"]]), shrink=0.3)
+            changed |= plot.fit_limits(ax, y=np.concatenate([data["y"], self.values]), shrink=0)
+            changed |= plot.fit_limits(panel.axes, y=data["vy"], shrink=0)
         self.readout.value = (
             f"<div style='font-family:monospace'>key {self.key} moved from "
             f"{_num(self.original[self.key], 2)} to {_num(self.values[self.key], 2)}: "
@@ -1630,7 +1633,21 @@ class LocalGlobalExplorer(_FigureExplorer):
         self._draw(full or changed)
 
     def captions(self) -> list:
-        return [(self.artists[f"{name}_label"], text) for name, text in self.changes.items()]
+        return [(self.artists[f"{name}_label"], text.replace(": ", ":\n"))
+                for name, text in self.changes.items()]
+
+    def _fit_reach(self) -> bool:
+        """Fit the limits to the curves before and now (when another key is chosen); then
+        slider moves only grow them, with head room, so most moves only blit."""
+        now = self.evaluate(self.values)
+        for col, name in enumerate(("catmull-rom", "polynomial", "bezier", "bspline")):
+            both = (self.old[name], now[name])
+            plot.set_limits(self.axes["curves"][col],
+                            y=np.concatenate([r["y"] for r in both] + [self.values]), margin=0.22)
+            plot.set_limits(self.axes["velocities"][col], x=both[0]["vx"],
+                            y=np.concatenate([r["vy"] for r in both]))
+        self._reach_key = self.key
+        return True
 
 
 def local_global_explorer(
@@ -1690,7 +1707,7 @@ class AvarsExplorer(_FigureExplorer):
     moves.
     """
 
-    figsize = (8.0, 5.6)
+    figsize = (7.6, 5.2)
 
     def __init__(self, avars: dict | None = None, t: float = 1.5, interpolation: str = "keyed"):
         super().__init__()

@@ -640,9 +640,10 @@ class FixedEulerExplorer(SceneExplorer):
         self._watch("order", "angle0", "angle1", "angle2")
         v = self.viewer
         self.axes = {}
-        self._titles = []
+        self.titles = {}
         for index, name in enumerate(("fixed", "euler")):
             v.subplot(index)
+            self.titles[name] = v.add_title(name)
             scene.WorldAxes(v, length=1.0)
             self._add_mesh(name)
             self.axes[name] = v.add_object_axes(length=0.7)
@@ -669,6 +670,10 @@ class FixedEulerExplorer(SceneExplorer):
         self.axes["fixed"].update(fixed)
         self.axes["euler"].update(euler)
         difference = float(np.abs(fixed - euler).max())
+        g = GREEK
+        v = self.viewer
+        v.set_title(self.titles["fixed"], f"fixed angles {order} ({g[0]}, {g[1]}, {g[2]})")
+        v.set_title(self.titles["euler"], f"Euler angles {order[::-1]} ({g[2]}, {g[1]}, {g[0]})")
         self.readout.value = (
             f"<div style='font-size:13px'>left: fixed angles {order} ({GREEK[0]}, {GREEK[1]}, "
             f"{GREEK[2]}); right: Euler angles {order[::-1]} ({GREEK[2]}, {GREEK[1]}, "

@@ -291,6 +291,20 @@ def open_notebook(page, server: Server, path: str) -> None:
         }""",
         timeout=SERVER_START_TIMEOUT * 1000,
     )
+    page.evaluate(WATCH_KERNEL_JS)
+
+
+# Remember every time the kernel dies or restarts: the notebook would then look fine again
+# (idle, outputs shown) while its widgets are dead.
+WATCH_KERNEL_JS = """() => {
+    window.kfanimKernelTrouble = [];
+    const context = window.jupyterapp.shell.currentWidget.sessionContext;
+    context.statusChanged.connect((_, status) => {
+        if (['dead', 'restarting', 'autorestarting'].includes(status)) {
+            window.kfanimKernelTrouble.push(status);
+        }
+    });
+}"""
 
 
 def notebook_state(page) -> dict:
@@ -378,6 +392,9 @@ ERRORS_JS = """() => {
             }
         }
     });
+    for (const status of window.kfanimKernelTrouble || []) {
+        problems.push(`kernel: ${status} (the kernel died or was restarted)`);
+    }
     if (!app) {
         const stderr = '[data-mime-type="application/vnd.jupyter.stderr"]';
         document.querySelectorAll(stderr).forEach(node => {

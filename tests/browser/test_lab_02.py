@@ -75,7 +75,7 @@ def test_hermite_explorer_follows_slider_and_mouse(page, jupyterlab, shots):
     # 1. The "value P" slider of the selected key (key 0), moved with the keyboard.
     slider = explorer.locator(".widget-slider", has_text="value P").locator(".noUi-handle")
     slider.focus()
-    for _ in range(10):
+    for _ in range(25):
         page.keyboard.press("ArrowRight")
     after_slider = wait_until_changed(canvas, first)
     shots.take(explorer, "after-slider")

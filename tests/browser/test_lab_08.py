@@ -55,13 +55,13 @@ def test_pitch_slider_turns_the_3d_view(page, jupyterlab, shots):
     shots.take(explorer, "run-all")
 
     handle.focus()
-    for _ in range(15):
+    for _ in range(40):  # 1 degree a step
         page.keyboard.press("ArrowRight")
     after = wait_until_changed(view, before)
     shots.take(explorer, "after-pitch")
 
     assert float(handle.get_attribute("aria-valuenow")) > pitch
     assert view.get_attribute("src") != source
-    assert screenshot_changes(before, after) > 0.002
+    assert screenshot_changes(before, after) > 0.01
     assert errors_on_page(page) == []
     shots.take(page, "final")
