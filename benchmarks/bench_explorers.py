@@ -47,15 +47,22 @@ def _cases():
         ("hermite explorer: u", widgets.hermite_explorer, "u", _sweep(0.0, 1.0)),
         ("hermite explorer: key value", widgets.hermite_explorer, "value", _sweep(1.0, 2.0)),
         ("hermite explorer: tangent scale", widgets.hermite_explorer, "scale", _sweep(0.5, 1.5)),
-        ("catmull-rom explorer: key time", widgets.catmull_rom_explorer, "time",
-         _sweep(1.5, 2.5)),
-        ("catmull-rom explorer: tension", widgets.catmull_rom_explorer, "tension",
-         _sweep(-0.5, 0.5)),
+        ("catmull-rom explorer: key time", widgets.catmull_rom_explorer, "time", _sweep(1.5, 2.5)),
+        (
+            "catmull-rom explorer: tension",
+            widgets.catmull_rom_explorer,
+            "tension",
+            _sweep(-0.5, 0.5),
+        ),
         ("polynomial explorer: keys", widgets.polynomial_explorer, "count", counts()),
         ("bezier explorer: u", widgets.bezier_explorer, "u", _sweep(0.0, 1.0)),
         ("bspline explorer: knot", bspline, "knot", _sweep(0.3, 0.7)),
-        ("local/global explorer: key value", widgets.local_global_explorer, "value",
-         _sweep(0.5, 2.5)),
+        (
+            "local/global explorer: key value",
+            widgets.local_global_explorer,
+            "value",
+            _sweep(0.5, 2.5),
+        ),
     ]
 
 
@@ -104,5 +111,7 @@ def run(quick: bool = False) -> list:
 
 if __name__ == "__main__":  # pragma: no cover
     for row in run():
-        print(f"{row.name:40s} median {row.median_ms:6.2f} ms  p95 {row.p95_ms:6.2f} ms"
-              f"  {'ok' if row.met else 'SLOW'}")
+        print(
+            f"{row.name:40s} median {row.median_ms:6.2f} ms  p95 {row.p95_ms:6.2f} ms"
+            f"  {'ok' if row.met else 'SLOW'}"
+        )

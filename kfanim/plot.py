@@ -81,7 +81,6 @@ LEVEL_COLORS = ("#888888", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"
 """Colours of the levels of de Casteljau's construction (level 0 is the control polygon)."""
 
 
-
 def basis_color(i: int, count: int):
     """The i-th of ``count`` colours along the lessons' colormap (basis functions, points)."""
     return matplotlib.colormaps["viridis"](0.9 * i / max(1, count - 1))
@@ -357,8 +356,9 @@ def fit_limits(
     return changed
 
 
-def set_limits(ax: Axes, x: ArrayLike | None = None, y: ArrayLike | None = None,
-               margin: float = 0.12) -> None:
+def set_limits(
+    ax: Axes, x: ArrayLike | None = None, y: ArrayLike | None = None, margin: float = 0.12
+) -> None:
     """Fit the limits to the data now (e.g. to everything a slider can reach); later
     ``fit_limits`` calls only grow or shrink them from there."""
     for data, set_ in ((x, ax.set_xlim), (y, ax.set_ylim)):
@@ -409,7 +409,9 @@ class KeyLines:
     def __init__(self, ax: Axes, times: ArrayLike, color: str = "#999999", **style):
         style = {"linewidths": 0.8, "linestyles": (0, (3, 3)), "zorder": 1.5, **style}
         self.axes = ax
-        self.collection = LineCollection([], colors=color, transform=ax.get_xaxis_transform(), **style)
+        self.collection = LineCollection(
+            [], colors=color, transform=ax.get_xaxis_transform(), **style
+        )
         ax.add_collection(self.collection, autolim=False)
         self.set_times(times)
 
@@ -426,8 +428,15 @@ def axes_span(ax: Axes, color: str = COLORS["shade"], alpha: float = 0.45, **sty
     from matplotlib.patches import Rectangle
 
     band = Rectangle(
-        (0.0, 0.0), 0.0, 1.0, transform=ax.get_xaxis_transform(), facecolor=color, alpha=alpha,
-        edgecolor="none", zorder=0.5, **style,
+        (0.0, 0.0),
+        0.0,
+        1.0,
+        transform=ax.get_xaxis_transform(),
+        facecolor=color,
+        alpha=alpha,
+        edgecolor="none",
+        zorder=0.5,
+        **style,
     )
     ax.add_patch(band)
     band.set_visible(False)
@@ -491,8 +500,13 @@ def linear_figure(
         keys = line2(times)
         _mark_keys(ax2, keys[:, 0], keys[:, 1])
         for i, (x, y) in enumerate(keys):
-            ax2.annotate(f"P{i} (t={times[i]:g})", (x, y), textcoords="offset points",
-                         xytext=(4, 4), fontsize=7)
+            ax2.annotate(
+                f"P{i} (t={times[i]:g})",
+                (x, y),
+                textcoords="offset points",
+                xytext=(4, 4),
+                fontsize=7,
+            )
         style_axes(ax2, "2D: a point in the plane", "x", "y")
         ax2.set_aspect("equal", adjustable="datalim")
         if t is not None:
@@ -500,16 +514,22 @@ def linear_figure(
             index, u = int(index), float(u)
             ax1.axvspan(times[index], times[index + 1], color=COLORS["shade"], alpha=0.4)
             ax1.plot([t], [line1(t)], "o", color=COLORS["segment"], zorder=6)
-            ax1.annotate(f"segment {index}, u = {u:.2f}", (t, float(line1(t))),
-                         textcoords="offset points", xytext=(8, 6), fontsize=7)
+            ax1.annotate(
+                f"segment {index}, u = {u:.2f}",
+                (t, float(line1(t))),
+                textcoords="offset points",
+                xytext=(8, 6),
+                fontsize=7,
+            )
             p = line2(t)
-            ax2.plot(*keys[index:index + 2].T, color=COLORS["segment"], linewidth=3, alpha=0.6)
+            ax2.plot(*keys[index : index + 2].T, color=COLORS["segment"], linewidth=3, alpha=0.6)
             ax2.plot([p[0]], [p[1]], "o", color=COLORS["segment"], zorder=6)
     return fig
 
 
-def inbetween_figure(times: ArrayLike, values: ArrayLike, fps: float = 10.0,
-                     label: str = "avar") -> Figure:
+def inbetween_figure(
+    times: ArrayLike, values: ArrayLike, fps: float = 10.0, label: str = "avar"
+) -> Figure:
     """Key frames and in-betweens: the keys (red) and every frame at ``fps`` (small dots) on
     the Catmull-Rom curve through the keys."""
     curves = _curves()
@@ -521,12 +541,26 @@ def inbetween_figure(times: ArrayLike, values: ArrayLike, fps: float = 10.0,
         fig = _static_figure((6.4, 2.6))
         ax = fig.subplots()
         ax.plot(grid, curve(grid), color=COLORS["curve"], linewidth=1.0, alpha=0.6)
-        ax.plot(frames, curve(frames), "o", color=COLORS["curve"], markersize=3,
-                label=f"in-betweens ({fps:g} frames per second)")
-        ax.plot(times, curve(times), "o", color=COLORS["key"], markersize=7, zorder=5,
-                label="key frames")
-        style_axes(ax, "Key frames are given; the frames in between are interpolated",
-                   "time t (s)", label)
+        ax.plot(
+            frames,
+            curve(frames),
+            "o",
+            color=COLORS["curve"],
+            markersize=3,
+            label=f"in-betweens ({fps:g} frames per second)",
+        )
+        ax.plot(
+            times,
+            curve(times),
+            "o",
+            color=COLORS["key"],
+            markersize=7,
+            zorder=5,
+            label="key frames",
+        )
+        style_axes(
+            ax, "Key frames are given; the frames in between are interpolated", "time t (s)", label
+        )
         ax.legend(loc="best")
     return fig
 
@@ -536,8 +570,7 @@ def hermite_basis_figure() -> Figure:
     curves = _curves()
     u = np.linspace(0.0, 1.0, 201)
     basis = curves.hermite_basis(u)
-    labels = ("$H_0 = 2u^3-3u^2+1$", "$H_1 = u^3-2u^2+u$", "$H_2 = u^3-u^2$",
-              "$H_3 = -2u^3+3u^2$")
+    labels = ("$H_0 = 2u^3-3u^2+1$", "$H_1 = u^3-2u^2+u$", "$H_2 = u^3-u^2$", "$H_3 = -2u^3+3u^2$")
     with lesson_style():
         fig = _static_figure((5.6, 3.2))
         ax = fig.subplots()
@@ -550,8 +583,10 @@ def hermite_basis_figure() -> Figure:
 
 
 def tangent_length_figure(
-    times: ArrayLike = (0.0, 1.0), values: ArrayLike = ((0.0, 0.0), (1.0, 0.0)),
-    tangents: ArrayLike = ((1.0, 1.5), (1.0, -1.5)), scales: Sequence[float] = (0.5, 1, 2, 4),
+    times: ArrayLike = (0.0, 1.0),
+    values: ArrayLike = ((0.0, 0.0), (1.0, 0.0)),
+    tangents: ArrayLike = ((1.0, 1.5), (1.0, -1.5)),
+    scales: Sequence[float] = (0.5, 1, 2, 4),
 ) -> Figure:
     """Same tangent directions, different lengths: a 2D Hermite segment for each scale."""
     curves = _curves()
@@ -570,8 +605,18 @@ def tangent_length_figure(
             ax.plot(xy[:, 0], xy[:, 1], color=color, label=f"tangents x {scale:g}")
         for k, (point, tangent) in enumerate(zip(values, tangents, strict=True)):
             start = point if k < len(values) - 1 else point - 0.25 * tangent  # arrives at end
-            ax.annotate("", start + 0.25 * tangent, start,
-                        arrowprops={"arrowstyle": "->", "color": COLORS["tangent"], "lw": 1.5})
+            ax.annotate(
+                "",
+                start + 0.25 * tangent,
+                start,
+                zorder=6,
+                arrowprops={
+                    "arrowstyle": "-|>",
+                    "color": "#1b5e20",
+                    "lw": 2.2,
+                    "mutation_scale": 14,
+                },
+            )
         _mark_keys(ax, values[:, 0], values[:, 1])
         style_axes(ax, "Longer tangents pull the curve further along them", "x", "y")
         ax.set_aspect("equal", adjustable="datalim")
@@ -592,17 +637,40 @@ def catmull_rom_figure(times: ArrayLike, values: ArrayLike) -> Figure:
         fig = _static_figure((6.4, 3.2))
         ax = fig.subplots()
         ax.plot(grid, curve(grid), color=COLORS["curve"], label="Catmull-Rom")
-        ax.plot(times, values, color=COLORS["polygon"], linewidth=0.8, linestyle=":",
-                label="keys joined")
+        ax.plot(
+            times,
+            values,
+            color=COLORS["polygon"],
+            linewidth=0.8,
+            linestyle=":",
+            label="keys joined",
+        )
         for i in range(1, times.size - 1):
-            ax.plot(times[[i - 1, i + 1]], values[[i - 1, i + 1]], color=COLORS["tangent"],
-                    linewidth=0.7, linestyle="--", alpha=0.7)
-        ax.quiver(times, values, np.full(times.size, reach), reach * tangents, angles="xy",
-                  scale_units="xy", scale=1, color=COLORS["tangent"], width=0.005, zorder=4,
-                  label="tangent $P'_i$")
+            ax.plot(
+                times[[i - 1, i + 1]],
+                values[[i - 1, i + 1]],
+                color=COLORS["tangent"],
+                linewidth=0.7,
+                linestyle="--",
+                alpha=0.7,
+            )
+        ax.quiver(
+            times,
+            values,
+            np.full(times.size, reach),
+            reach * tangents,
+            angles="xy",
+            scale_units="xy",
+            scale=1,
+            color=COLORS["tangent"],
+            width=0.005,
+            zorder=4,
+            label="tangent $P'_i$",
+        )
         _mark_keys(ax, times, values)
-        style_axes(ax, "Tangents by finite differences (dashed: the chord they copy)",
-                   "time t", "P(t)")
+        style_axes(
+            ax, "Tangents by finite differences (dashed: the chord they copy)", "time t", "P(t)"
+        )
         ax.legend(loc="best")
     return fig
 
@@ -615,16 +683,23 @@ def runge_figure(counts: Sequence[int] = (5, 9, 13)) -> Figure:
     with lesson_style():
         fig = _static_figure((6.0, 3.4))
         ax = fig.subplots()
-        ax.plot(x, 1.0 / (1.0 + 25.0 * x**2), color="black", linewidth=2.2, alpha=0.35,
-                label="$f(x) = 1/(1+25x^2)$")
+        ax.plot(
+            x,
+            1.0 / (1.0 + 25.0 * x**2),
+            color="black",
+            linewidth=2.2,
+            alpha=0.35,
+            label="$f(x) = 1/(1+25x^2)$",
+        )
         for j, count in enumerate(counts):
             keys = np.linspace(-1.0, 1.0, count)
             poly = curves.Polynomial(keys, 1.0 / (1.0 + 25.0 * keys**2))
             color = cmap(0.15 + 0.7 * j / max(1, len(counts) - 1))
             ax.plot(x, poly(x), color=color, label=f"{count} keys")
             ax.plot(keys, poly(keys), "o", color=color, markersize=3)
-        style_axes(ax, "Runge: more equally spaced keys, wilder oscillation at the ends",
-                   "x", "P(x)")
+        style_axes(
+            ax, "Runge: more equally spaced keys, wilder oscillation at the ends", "x", "P(x)"
+        )
         ax.set_ylim(-1.0, 2.2)
         ax.legend(loc="upper center", ncols=2)
     return fig
@@ -644,11 +719,25 @@ def de_casteljau_figure(points: ArrayLike, u: float = 0.4) -> Figure:
         for k, level in enumerate(levels[:-1]):
             level = np.asarray(level).reshape(-1, 2)
             color = LEVEL_COLORS[k % len(LEVEL_COLORS)]
-            ax.plot(level[:, 0], level[:, 1], "o-", color=color, markersize=4, linewidth=1,
-                    label="control polygon" if k == 0 else f"level {k}")
+            ax.plot(
+                level[:, 0],
+                level[:, 1],
+                "o-",
+                color=color,
+                markersize=4,
+                linewidth=1,
+                label="control polygon" if k == 0 else f"level {k}",
+            )
         point = np.asarray(levels[-1]).reshape(-1, 2)[0]
-        ax.plot([point[0]], [point[1]], "o", color=COLORS["key"], markersize=7, zorder=6,
-                label=f"P(u = {u:g})")
+        ax.plot(
+            [point[0]],
+            [point[1]],
+            "o",
+            color=COLORS["key"],
+            markersize=7,
+            zorder=6,
+            label=f"P(u = {u:g})",
+        )
         style_axes(ax, f"de Casteljau at u = {u:g}", "x", "y")
         ax.set_aspect("equal", adjustable="datalim")
         ax.legend(loc="best")
@@ -682,8 +771,12 @@ def continuity_figure(times: ArrayLike, values: ArrayLike) -> Figure:
                 ax.plot(samples.gapped_times, samples.gapped(y), color=COLORS["curve"])
                 for key in keys:
                     ax.axvline(key, color="#999999", linewidth=0.7, linestyle="--")
-                style_axes(ax, title if order == 0 else None,
-                           "time t" if order == 2 else None, names[order] if col == 0 else None)
+                style_axes(
+                    ax,
+                    title if order == 0 else None,
+                    "time t" if order == 2 else None,
+                    names[order] if col == 0 else None,
+                )
         knot_samples = PiecewiseSamples(knots, 360)
         for order in range(3):
             ax = axes[order, 2]
@@ -692,8 +785,11 @@ def continuity_figure(times: ArrayLike, values: ArrayLike) -> Figure:
             ax.plot(knot_samples.gapped_times, knot_samples.gapped(y), color=COLORS["curve"])
             for knot in knots:
                 ax.axvline(knot, color="#999999", linewidth=0.7, linestyle="--")
-            style_axes(ax, "cubic B-spline (C2), y over u" if order == 0 else None,
-                       "parameter u (knots dashed)" if order == 2 else None)
+            style_axes(
+                ax,
+                "cubic B-spline (C2), y over u" if order == 0 else None,
+                "parameter u (knots dashed)" if order == 2 else None,
+            )
     return fig
 
 

@@ -12,7 +12,9 @@ Used by the studio's "Render" button and by the command line ``kfanim render OUT
 
 from __future__ import annotations
 
+import functools
 import os
+import threading
 from collections.abc import Callable
 from pathlib import Path
 
@@ -20,7 +22,14 @@ import numpy as np
 
 from ._validate import check_choice
 
-__all__ = ["FORMATS", "motion_points", "motion_bounds", "camera_for", "render_animation"]
+__all__ = [
+    "FORMATS",
+    "motion_points",
+    "motion_bounds",
+    "camera_for",
+    "render_animation",
+    "render_on_any_thread",
+]
 
 #: File suffixes the renderer writes, and what each holds.
 FORMATS = {".gif": "animated GIF", ".mp4": "MP4 video (H.264)"}
@@ -91,6 +100,37 @@ def camera_for(
     )
     distance = margin * max(float(needed.max()), 1e-6)
     return focus + distance * towards, focus
+
+
+_GL_LOCK = threading.RLock()
+
+
+def render_on_any_thread(viewer):
+    """Make ``viewer.render()`` work from whichever thread a widget callback runs on.
+
+    JupyterLab 4.6 sends widget messages to a kernel *subshell*, a thread of its own, while
+    cells run on the main thread. An OpenGL (EGL) context is current on one thread at a time:
+    rendering on another thread draws garbage. So each render holds a lock, renders, reads the
+    pixels and encodes them, then releases the context for the next thread to take. Returns
+    the viewer (its ``render`` wrapped; idempotent).
+    """
+    if getattr(viewer, "_renders_on_any_thread", False):
+        return viewer
+    original = viewer.render
+
+    @functools.wraps(original)
+    def render() -> None:
+        with _GL_LOCK:
+            try:
+                original()
+            finally:
+                viewer.plotter.render_window.ReleaseCurrent()
+
+    viewer.render = render
+    viewer._renders_on_any_thread = True
+    with _GL_LOCK:
+        viewer.plotter.render_window.ReleaseCurrent()
+    return viewer
 
 
 def _check_fps(fps) -> float:

@@ -34,7 +34,13 @@ import pyvista as pv
 from . import plot, scene
 from .keyframes import Animation, KeyframeError, default_animation, loads_animation
 from .mesh import Mesh, default_mesh, load_mesh
-from .render import VIEW_DIRECTION, camera_for, motion_points, render_animation
+from .render import (
+    VIEW_DIRECTION,
+    camera_for,
+    motion_points,
+    render_animation,
+    render_on_any_thread,
+)
 from .widgets._base import Explorer, guarded
 
 __all__ = [
@@ -353,7 +359,7 @@ class Studio(Explorer):
         fig.canvas.mpl_connect("button_release_event", self._on_release)
 
     def _build_scene(self, size) -> None:
-        self.viewer = scene.Viewer(size=size)
+        self.viewer = render_on_any_thread(scene.Viewer(size=size))
         self.body = self.viewer.add_mesh(self.mesh)
         self._body_points = np.empty((self.mesh.vertices.shape[0], 3))
         self.ghosts = self.viewer.add_mesh(

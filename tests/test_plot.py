@@ -164,8 +164,11 @@ def test_derivative_axes_sets_lines_and_fits():
 
 def lines_of(ax):
     """The drawn curves (many points, joined by a line) of an axes."""
-    return [line for line in ax.get_lines()
-            if len(line.get_xdata()) > 20 and line.get_linestyle() != "None"]
+    return [
+        line
+        for line in ax.get_lines()
+        if len(line.get_xdata()) > 20 and line.get_linestyle() != "None"
+    ]
 
 
 def test_linear_figure_draws_linear_interpolation():
@@ -227,7 +230,10 @@ def test_de_casteljau_figure_ends_at_the_curve_point():
     oracle = BPoly(points[:, None, :], [0.0, 1.0])
     assert_allclose(marker.get_xydata()[0], oracle(0.3), atol=1e-12)
     assert [line.get_label() for line in ax.get_lines()][1:4] == [
-        "control polygon", "level 1", "level 2"]
+        "control polygon",
+        "level 1",
+        "level 2",
+    ]
 
 
 def test_continuity_figure_shows_c0_c1_c2():

@@ -169,11 +169,13 @@ def test_linear_time_slider_shows_segment_u_and_point():
         u = (t - times[index]) / (times[index + 1] - times[index])
         assert f"segment {index}, u = {u:.2f}" in explorer.caption()
         assert f"<b>segment {index}</b>, u = {u:.2f}" in explorer.readout.value
-        assert_allclose(explorer.artists["point1"].get_xydata()[0], [t, np.interp(t, times, values)])
+        assert_allclose(
+            explorer.artists["point1"].get_xydata()[0], [t, np.interp(t, times, values)]
+        )
         expected = [np.interp(t, times, points[:, 0]), np.interp(t, times, points[:, 1])]
         assert_allclose(explorer.artists["point2"].get_xydata()[0], expected)
         assert_allclose(explorer.artists["segment2"].get_xydata(), points[index : index + 2])
-        assert f"u = (t" in explorer.readout.value
+        assert "u = (t" in explorer.readout.value
 
 
 def test_linear_velocity_jumps_at_the_keys():
@@ -201,8 +203,9 @@ def assert_hermite_plot_matches(explorer):
     assert_allclose(curve[:, 1], oracle(curve[:, 0]), atol=1e-10)
     velocity = finite_xy(explorer.vel.lines[0])
     assert_allclose(velocity[:, 1], oracle(velocity[:, 0], 1), atol=1e-8)
-    assert_allclose(explorer.artists["keys"].get_xydata(),
-                    np.column_stack([explorer.times, explorer.values]))
+    assert_allclose(
+        explorer.artists["keys"].get_xydata(), np.column_stack([explorer.times, explorer.values])
+    )
 
 
 def test_hermite_value_tangent_and_scale_sliders():
@@ -226,10 +229,12 @@ def test_hermite_basis_bars_and_matrix_at_u():
     explorer.controls["segment"].value = 2
     explorer.controls["u"].value = 0.3
     u = 0.3
-    basis = np.array([2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u, u**3 - u**2,
-                      -2 * u**3 + 3 * u**2])
-    assert_allclose(explorer.artists["basis_dots"].get_offsets(), np.column_stack(
-        [np.full(4, u), basis]))
+    basis = np.array(
+        [2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u, u**3 - u**2, -2 * u**3 + 3 * u**2]
+    )
+    assert_allclose(
+        explorer.artists["basis_dots"].get_offsets(), np.column_stack([np.full(4, u), basis])
+    )
     times = explorer.times
     t = times[2] + u * (times[3] - times[2])
     value = float(hermite_oracle(explorer)(t))
@@ -459,8 +464,9 @@ def test_bezier_de_casteljau_levels_at_u():
     assert_allclose(point, level[0], atol=1e-12)
     assert_allclose(point, bezier_oracle(explorer.points)(u), atol=1e-12)
     velocity = explorer.vel.lines[1].get_xydata()
-    assert_allclose(velocity[:, 1], bezier_oracle(explorer.points).derivative()(velocity[:, 0])[:, 1],
-                    atol=1e-9)
+    assert_allclose(
+        velocity[:, 1], bezier_oracle(explorer.points).derivative()(velocity[:, 0])[:, 1], atol=1e-9
+    )
 
 
 def test_bezier_mouse_drags_a_control_point():
@@ -471,8 +477,9 @@ def test_bezier_mouse_drags_a_control_point():
     tolerance = 2 * pixel_size(ax)
     assert np.all(np.abs(explorer.points[2] - (start + (0.3, -0.6))) <= tolerance)
     curve = explorer.artists["curve"].get_xydata()
-    assert_allclose(curve, bezier_oracle(explorer.points)(np.linspace(0, 1, curve.shape[0])),
-                    atol=1e-10)
+    assert_allclose(
+        curve, bezier_oracle(explorer.points)(np.linspace(0, 1, curve.shape[0])), atol=1e-10
+    )
     assert_allclose(explorer.artists["levels"][0].get_xydata(), explorer.points)
 
 
@@ -484,8 +491,7 @@ def assert_bspline_plot_matches(explorer, knots):
     curve = explorer.artists["curve"].get_xydata()
     u = finite_xy(explorer.vel.lines[0])[:, 0]
     assert_allclose(curve, oracle(u), atol=1e-10)
-    assert_allclose(finite_xy(explorer.vel.lines[1])[:, 1], oracle.derivative()(u)[:, 1],
-                    atol=1e-7)
+    assert_allclose(finite_xy(explorer.vel.lines[1])[:, 1], oracle.derivative()(u)[:, 1], atol=1e-7)
     basis = ScipyBSpline.design_matrix(u, knots, explorer.degree).toarray()
     for i, line in enumerate(explorer.artists["basis"]):
         assert_allclose(finite_xy(line)[:, 1], basis[:, i], atol=1e-10)
@@ -561,8 +567,7 @@ def test_local_global_shading_shows_where_each_curve_changed():
     assert explorer.changes["catmull-rom"] == "changed: 2.0 < t < 6.0"
     control = np.column_stack([times, values])
     bezier = explorer.artists["bezier_curve"].get_xydata()
-    assert_allclose(bezier, bezier_oracle(control)(np.linspace(0, 1, bezier.shape[0])),
-                    atol=1e-10)
+    assert_allclose(bezier, bezier_oracle(control)(np.linspace(0, 1, bezier.shape[0])), atol=1e-10)
     # the cubic B-spline changes only on the support of N_4: knots[4] < u < knots[8]
     knots = clamped_knots(times.size, 3)
     spline = ScipyBSpline(knots, control, 3)

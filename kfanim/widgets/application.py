@@ -593,6 +593,7 @@ class KeyPressExplorer(Explorer):
         super().__init__()
         from .. import keyframes, scene
         from .. import mesh as meshes
+        from ..render import render_on_any_thread
 
         self.transform = transform
         self.original = _as_mesh(meshes.default_mesh() if mesh is None else mesh)
@@ -607,7 +608,9 @@ class KeyPressExplorer(Explorer):
         self._syncing = False
         # The image backend: the picture is a DOM element that takes focus and key presses.
         # Two views of one render model: the whole flight, and a close-up that follows it.
-        self.viewer = scene.Viewer(size=size, shape=(1, 2), backend_name="image")
+        self.viewer = render_on_any_thread(
+            scene.Viewer(size=size, shape=(1, 2), backend_name="image")
+        )
         self.viewer.subplot(0)
         self.render_model = self.viewer.add_mesh(self.original)
         times = np.linspace(0.0, max(self.animation.duration, 1e-9), 200)

@@ -190,8 +190,15 @@ class _FigureExplorer(Explorer):
     def _caption_text(self, ax, x: float = 0.01, y: float = 0.97, **style):
         """An invisible text box in ``ax`` that only ``snapshot_png`` shows."""
         style = {"va": "top", "fontsize": 7.5, **style}
-        text = ax.text(x, y, "", transform=ax.transAxes, zorder=10,
-                       bbox={"facecolor": "white", "alpha": 0.85, "edgecolor": "none"}, **style)
+        text = ax.text(
+            x,
+            y,
+            "",
+            transform=ax.transAxes,
+            zorder=10,
+            bbox={"facecolor": "white", "alpha": 0.85, "edgecolor": "none"},
+            **style,
+        )
         text.set_visible(False)
         return text
 
@@ -260,7 +267,8 @@ class _MouseDrag:
             points = dict((k, p) for k, a, p in self._handles() if a is ax)[kind]
             # keep the offset between the press and the handle: the handle does not jump
             self._grab = np.asarray(points, dtype=float).reshape(-1, 2)[index] - (
-                ax.transData.inverted().transform((event.x, event.y)))
+                ax.transData.inverted().transform((event.x, event.y))
+            )
             self._picked(kind, index)
 
     @guarded
@@ -307,12 +315,22 @@ class LinearExplorer(_FigureExplorer):
 
     def _build(self) -> list:
         fig, times = self.figure, self.times
-        grid = fig.add_gridspec(2, 2, height_ratios=[2.1, 1.0], hspace=0.45, wspace=0.25,
-                                left=0.07, right=0.98, top=0.93, bottom=0.1)
+        grid = fig.add_gridspec(
+            2,
+            2,
+            height_ratios=[2.1, 1.0],
+            hspace=0.45,
+            wspace=0.25,
+            left=0.07,
+            right=0.98,
+            top=0.93,
+            bottom=0.1,
+        )
         ax1 = plot.style_axes(fig.add_subplot(grid[0, 0]), "1D: P(t)", None, "value")
         ax2 = plot.style_axes(fig.add_subplot(grid[0, 1]), "2D: P(t) in the plane", "x", "y")
-        vel1 = plot.style_axes(fig.add_subplot(grid[1, 0], sharex=ax1), None, "time t",
-                               "velocity dP/dt")
+        vel1 = plot.style_axes(
+            fig.add_subplot(grid[1, 0], sharex=ax1), None, "time t", "velocity dP/dt"
+        )
         vel2 = plot.style_axes(fig.add_subplot(grid[1, 1]), None, "time t", "dx/dt, dy/dt")
         values, points = self.line1(times), self.line2(times)
         ax1.plot(times, values, color=COLORS["curve"])
@@ -320,19 +338,26 @@ class LinearExplorer(_FigureExplorer):
         ax2.plot(points[:, 0], points[:, 1], color=COLORS["curve"])
         ax2.plot(points[:, 0], points[:, 1], "o", color=COLORS["key"], markersize=6, zorder=5)
         for i, (x, y) in enumerate(points):
-            ax2.annotate(f"$P_{i}$", (x, y), textcoords="offset points", xytext=(5, 3),
-                         fontsize=8)
+            ax2.annotate(f"$P_{i}$", (x, y), textcoords="offset points", xytext=(5, 3), fontsize=8)
         ax1.set_xlim(*plot.padded_limits(times[0], times[-1], 0.04))
         ax1.set_ylim(*plot.padded_limits(values.min(), values.max(), 0.15))
         ax2.set_xlim(*plot.padded_limits(points[:, 0].min(), points[:, 0].max(), 0.12))
         ax2.set_ylim(*plot.padded_limits(points[:, 1].min(), points[:, 1].max(), 0.12))
         self.vel1 = plot.DerivativeAxes(vel1, key_times=times)
-        self.vel2 = plot.DerivativeAxes(vel2, colors=(COLORS["curve"], COLORS["acceleration"]),
-                                        labels=("dx/dt", "dy/dt"), key_times=times)
+        self.vel2 = plot.DerivativeAxes(
+            vel2,
+            colors=(COLORS["curve"], COLORS["acceleration"]),
+            labels=("dx/dt", "dy/dt"),
+            key_times=times,
+        )
         vel2.legend(loc="upper right", ncols=2)
         samples = plot.PiecewiseSamples(times, SAMPLES)
-        self.vel1.set_data(samples.gapped_times, samples.gapped(self.line1.derivative(samples.times)))
-        self.vel2.set_data(samples.gapped_times, samples.gapped(self.line2.derivative(samples.times)))
+        self.vel1.set_data(
+            samples.gapped_times, samples.gapped(self.line1.derivative(samples.times))
+        )
+        self.vel2.set_data(
+            samples.gapped_times, samples.gapped(self.line2.derivative(samples.times))
+        )
         self.vel1.fit()
         self.vel2.fit(x=times)
         a = self.artists
@@ -343,8 +368,15 @@ class LinearExplorer(_FigureExplorer):
         a["point2"] = ax2.plot([], [], "o", color=COLORS["segment"], markersize=8, zorder=6)[0]
         a["label"] = self._caption_text(ax1, fontsize=8)
         self.axes = {"1d": ax1, "2d": ax2, "velocity1": vel1, "velocity2": vel2}
-        return [a["span"], a["segment1"], a["segment2"], a["point1"], a["point2"],
-                self.vel1.cursor, self.vel2.cursor]
+        return [
+            a["span"],
+            a["segment1"],
+            a["segment2"],
+            a["point1"],
+            a["point2"],
+            self.vel1.cursor,
+            self.vel2.cursor,
+        ]
 
     @guarded
     def _on_time(self, change) -> None:
@@ -359,8 +391,8 @@ class LinearExplorer(_FigureExplorer):
         index, u = self.line1.segment(t)
         value, point = float(self.line1(t)), self.line2(t)
         plot.set_span(a["span"], times[index], times[index + 1])
-        a["segment1"].set_data(times[index:index + 2], self.line1(times[index:index + 2]))
-        ends = self.line2(times[index:index + 2])
+        a["segment1"].set_data(times[index : index + 2], self.line1(times[index : index + 2]))
+        ends = self.line2(times[index : index + 2])
         a["segment2"].set_data(ends[:, 0], ends[:, 1])
         a["point1"].set_data([t], [value])
         a["point2"].set_data([point[0]], [point[1]])
@@ -424,8 +456,9 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
 
     figsize = (7.8, 5.2)
 
-    def __init__(self, times, values, tangents, segment: int = 1, u: float = 0.4,
-                 tangent_scale: float = 1.0):
+    def __init__(
+        self, times, values, tangents, segment: int = 1, u: float = 0.4, tangent_scale: float = 1.0
+    ):
         super().__init__()
         curve = curves.Hermite(times, values, tangents)
         _one_dimensional("values", curve)
@@ -451,33 +484,47 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
     # -- building ---------------------------------------------------------------------------
     def _build(self) -> list:
         fig = self.figure
-        grid = fig.add_gridspec(3, 2, width_ratios=[1.55, 1.0], height_ratios=[2.0, 0.9, 0.9],
-                                hspace=0.5, wspace=0.28, left=0.07, right=0.98, top=0.94,
-                                bottom=0.08)
-        ax = plot.style_axes(fig.add_subplot(grid[0, 0]),
-                             "Hermite curve (drag keys and tangent handles)", None, "P(t)")
+        grid = fig.add_gridspec(
+            3,
+            2,
+            width_ratios=[1.55, 1.0],
+            height_ratios=[2.0, 0.9, 0.9],
+            hspace=0.5,
+            wspace=0.28,
+            left=0.07,
+            right=0.98,
+            top=0.94,
+            bottom=0.08,
+        )
+        ax = plot.style_axes(
+            fig.add_subplot(grid[0, 0]),
+            "Hermite curve (drag keys and tangent handles)",
+            None,
+            "P(t)",
+        )
         vel = plot.style_axes(fig.add_subplot(grid[1, 0], sharex=ax), None, None, "velocity")
-        acc = plot.style_axes(fig.add_subplot(grid[2, 0], sharex=ax), None, "time t",
-                              "acceleration")
+        acc = plot.style_axes(
+            fig.add_subplot(grid[2, 0], sharex=ax), None, "time t", "acceleration"
+        )
         basis_ax = plot.style_axes(fig.add_subplot(grid[0, 1]), "basis $H_i(u)$", "u", None)
         bars = plot.style_axes(fig.add_subplot(grid[1:, 1]), "weighted sum at u", None, None)
         vel.tick_params(labelbottom=False)
         a = self.artists
         a["span"] = plot.axes_span(ax)
         a["curve"] = ax.plot([], [], color=COLORS["curve"], zorder=3)[0]
-        a["segment"] = ax.plot([], [], color=COLORS["segment"], linewidth=3.5, alpha=0.55,
-                               zorder=3.5)[0]
-        a["tangent_lines"] = ax.plot([], [], color=COLORS["tangent"], linewidth=1.2,
-                                     zorder=4)[0]
+        a["segment"] = ax.plot(
+            [], [], color=COLORS["segment"], linewidth=3.5, alpha=0.55, zorder=3.5
+        )[0]
+        a["tangent_lines"] = ax.plot([], [], color=COLORS["tangent"], linewidth=1.2, zorder=4)[0]
         a["handles"] = ax.plot([], [], "s", color=COLORS["handle"], markersize=6, zorder=5)[0]
         a["keys"] = ax.plot([], [], "o", color=COLORS["key"], markersize=7, zorder=6)[0]
-        a["selected"] = ax.plot([], [], "o", markerfacecolor="none", markeredgecolor="black",
-                                markersize=12, zorder=6)[0]
+        a["selected"] = ax.plot(
+            [], [], "o", markerfacecolor="none", markeredgecolor="black", markersize=12, zorder=6
+        )[0]
         a["point"] = ax.plot([], [], "o", color=COLORS["segment"], markersize=7, zorder=7)[0]
         a["label"] = self._caption_text(ax)
         self.vel = plot.DerivativeAxes(vel, key_times=self.times)
-        self.acc = plot.DerivativeAxes(acc, colors=(COLORS["acceleration"],),
-                                       key_times=self.times)
+        self.acc = plot.DerivativeAxes(acc, colors=(COLORS["acceleration"],), key_times=self.times)
         # the basis functions do not move; the cursor and the four dots do
         u = np.linspace(0.0, 1.0, 201)
         basis = curves.hermite_basis(u)
@@ -487,20 +534,38 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
         basis_ax.set_xlim(-0.03, 1.03)
         basis_ax.set_ylim(-0.25, 1.1)
         a["u_cursor"] = basis_ax.axvline(self.u, color=COLORS["cursor"], linewidth=1)
-        a["basis_dots"] = basis_ax.scatter(np.zeros(4), np.zeros(4), c=BASIS_COLORS, s=28,
-                                           zorder=5)
+        a["basis_dots"] = basis_ax.scatter(np.zeros(4), np.zeros(4), c=BASIS_COLORS, s=28, zorder=5)
         colors = [*BASIS_COLORS, "#333333"]
         a["bars"] = bars.bar(np.arange(5), np.zeros(5), color=colors, width=0.7)
-        a["bar_text"] = [bars.text(k, 0.0, "", ha="center", va="bottom", fontsize=7,
-                                   visible=False) for k in range(5)]
+        a["bar_text"] = [
+            bars.text(k, 0.0, "", ha="center", va="bottom", fontsize=7, visible=False)
+            for k in range(5)
+        ]
         bars.set_xticks(np.arange(5), _TERM_LABELS, fontsize=7.5)
         bars.axhline(0.0, color="#444444", linewidth=0.6)
         bars.set_xlim(-0.6, 4.6)
-        self.axes = {"curve": ax, "velocity": vel, "acceleration": acc, "basis": basis_ax,
-                     "bars": bars}
-        return [a["span"], a["curve"], a["segment"], a["tangent_lines"], a["handles"],
-                a["keys"], a["selected"], a["point"], *self.vel.artists, *self.acc.artists,
-                a["u_cursor"], a["basis_dots"], *a["bars"]]
+        self.axes = {
+            "curve": ax,
+            "velocity": vel,
+            "acceleration": acc,
+            "basis": basis_ax,
+            "bars": bars,
+        }
+        return [
+            a["span"],
+            a["curve"],
+            a["segment"],
+            a["tangent_lines"],
+            a["handles"],
+            a["keys"],
+            a["selected"],
+            a["point"],
+            *self.vel.artists,
+            *self.acc.artists,
+            a["u_cursor"],
+            a["basis_dots"],
+            *a["bars"],
+        ]
 
     def _build_controls(self) -> list:
         n = self.times.size
@@ -613,13 +678,17 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
                 raise ValueError(f"key {i} cannot move to t = {x:.2f}: {error}") from error
         else:
             ax = self.axes["curve"]
-            dx_pixels = abs(ax.transData.transform((x, y))[0]
-                            - ax.transData.transform((self.times[i], self.values[i]))[0])
+            dx_pixels = abs(
+                ax.transData.transform((x, y))[0]
+                - ax.transData.transform((self.times[i], self.values[i]))[0]
+            )
             if dx_pixels < 3.0:
                 return  # too close to the key to give a slope
             if self.scale == 0.0:
-                raise ValueError("tangent scale is 0, so a dragged handle cannot set a tangent;"
-                                 " raise the tangent-scale slider first")
+                raise ValueError(
+                    "tangent scale is 0, so a dragged handle cannot set a tangent;"
+                    " raise the tangent-scale slider first"
+                )
             tangents = self.tangents.copy()
             tangents[i] = (y - self.values[i]) / (x - self.times[i]) / self.scale
             self._apply(tangents=tangents)
@@ -630,8 +699,9 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
         """``[P_i, h P'_i, h P'_{i+1}, P_{i+1}]`` of the chosen segment (the order of H0..H3)."""
         i, curve = self.segment, self.curve
         h = curve.times[i + 1] - curve.times[i]
-        return np.array([curve.values[i], h * curve.tangents[i], h * curve.tangents[i + 1],
-                         curve.values[i + 1]])
+        return np.array(
+            [curve.values[i], h * curve.tangents[i], h * curve.tangents[i + 1], curve.values[i + 1]]
+        )
 
     def update(self, full: bool = False) -> None:
         """Redraw curve, handles, derivatives, basis dots, bars and the matrix form."""
@@ -666,8 +736,11 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
         self._set_bars(basis * self.segment_geometry(), value)
         self.matrix.value = self._matrix_html(u, value)
         ax = self.axes["curve"]
-        changed = plot.fit_limits(ax, x=np.concatenate([grid, handles[:, 0]]),
-                                  y=np.concatenate([a["curve"].get_ydata(), handles[:, 1]]))
+        changed = plot.fit_limits(
+            ax,
+            x=np.concatenate([grid, handles[:, 0]]),
+            y=np.concatenate([a["curve"].get_ydata(), handles[:, 1]]),
+        )
         changed |= self.vel.fit() | self.acc.fit()
         # bar limits that hold for every u of this segment, so the u slider only blits
         every_u = curves.hermite_basis(np.linspace(0.0, 1.0, 21)) * self.segment_geometry()
@@ -677,8 +750,9 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
     def _set_bars(self, terms: np.ndarray, value: float) -> None:
         bottoms = np.concatenate([[0.0], np.cumsum(terms)[:-1], [0.0]])
         heights = np.append(terms, value)
-        for bar, text, bottom, height in zip(self.artists["bars"], self.artists["bar_text"],
-                                             bottoms, heights, strict=True):
+        for bar, text, bottom, height in zip(
+            self.artists["bars"], self.artists["bar_text"], bottoms, heights, strict=True
+        ):
             bar.set_y(bottom)
             bar.set_height(height)
             text.set_position((bar.get_x() + bar.get_width() / 2, max(bottom, bottom + height)))
@@ -686,14 +760,18 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
     def caption(self) -> str:
         times, i, u = self.times, self.segment, self.u
         t = times[i] + u * (times[i + 1] - times[i])
-        return (f"segment {i}: t = {t:.2f} in [{times[i]:.2f}, {times[i + 1]:.2f}], "
-                f"u = {u:.2f}, P = {float(self.curve(t)):.3f}")
+        return (
+            f"segment {i}: t = {t:.2f} in [{times[i]:.2f}, {times[i + 1]:.2f}], "
+            f"u = {u:.2f}, P = {float(self.curve(t)):.3f}"
+        )
 
     def captions(self) -> list:
         terms = curves.hermite_basis(self.u) * self.segment_geometry()
         heights = np.append(terms, terms.sum())
-        bars = [(text, _num(height, 2)) for text, height in zip(self.artists["bar_text"],
-                                                              heights, strict=True)]
+        bars = [
+            (text, _num(height, 2))
+            for text, height in zip(self.artists["bar_text"], heights, strict=True)
+        ]
         return [(self.artists["label"], self.caption()), *bars]
 
     def _matrix_html(self, u: float, value: float) -> str:
@@ -709,8 +787,10 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
             body = "".join(
                 "<tr>" + "".join(f"<td {cell}>{entry}</td>" for entry in r) + "</tr>" for r in rows
             )
-            return ("<table style='display:inline-table;border-left:1px solid #444;"
-                    f"border-right:1px solid #444;margin:0 3px'>{body}</table>")
+            return (
+                "<table style='display:inline-table;border-left:1px solid #444;"
+                f"border-right:1px solid #444;margin:0 3px'>{body}</table>"
+            )
 
         names = ["P<sub>0</sub>", "hP'<sub>0</sub>", "P<sub>1</sub>", "hP'<sub>1</sub>"]
         terms = curves.hermite_basis(u) * self.segment_geometry()
@@ -786,45 +866,93 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
 
     def _build(self) -> list:
         fig = self.figure
-        grid = fig.add_gridspec(3, 1, height_ratios=[2.0, 0.9, 0.9], hspace=0.35, left=0.08,
-                                right=0.98, top=0.9, bottom=0.08)
-        ax = plot.style_axes(fig.add_subplot(grid[0]), "Catmull-Rom / Kochanek-Bartels", None,
-                             "P(t)")
+        grid = fig.add_gridspec(
+            3,
+            1,
+            height_ratios=[2.0, 0.9, 0.9],
+            hspace=0.35,
+            left=0.08,
+            right=0.98,
+            top=0.9,
+            bottom=0.08,
+        )
+        ax = plot.style_axes(
+            fig.add_subplot(grid[0]), "Catmull-Rom / Kochanek-Bartels", None, "P(t)"
+        )
         vel = plot.style_axes(fig.add_subplot(grid[1], sharex=ax), None, None, "velocity")
-        acc = plot.style_axes(fig.add_subplot(grid[2], sharex=ax), None, "time t",
-                              "acceleration")
+        acc = plot.style_axes(fig.add_subplot(grid[2], sharex=ax), None, "time t", "acceleration")
         vel.tick_params(labelbottom=False)
         ax.tick_params(labelbottom=False)
         a = self.artists
         n = self.times.size
-        a["uniform"] = ax.plot([], [], color=COLORS["reference"], linestyle=":", linewidth=1.4,
-                               label="Catmull-Rom, uniform times")[0]
-        a["reference"] = ax.plot([], [], color=COLORS["reference"], linestyle="--",
-                                 linewidth=1.2, label="Catmull-Rom (t = c = b = 0)")[0]
-        a["chords"] = ax.plot([], [], color=COLORS["tangent"], linestyle="--", linewidth=0.7,
-                              alpha=0.7, label="chord $P_{i-1}P_{i+1}$")[0]
+        a["uniform"] = ax.plot(
+            [],
+            [],
+            color=COLORS["reference"],
+            linestyle=":",
+            linewidth=1.4,
+            label="Catmull-Rom, uniform times",
+        )[0]
+        a["reference"] = ax.plot(
+            [],
+            [],
+            color=COLORS["reference"],
+            linestyle="--",
+            linewidth=1.2,
+            label="Catmull-Rom (t = c = b = 0)",
+        )[0]
+        a["chords"] = ax.plot(
+            [],
+            [],
+            color=COLORS["tangent"],
+            linestyle="--",
+            linewidth=0.7,
+            alpha=0.7,
+            label="chord $P_{i-1}P_{i+1}$",
+        )[0]
         a["curve"] = ax.plot([], [], color=COLORS["curve"], zorder=3, label="curve")[0]
-        quiver = {"angles": "xy", "scale_units": "xy", "scale": 1.0, "width": 0.004,
-                  "headwidth": 4.0, "headlength": 5.0, "zorder": 4}
+        quiver = {
+            "angles": "xy",
+            "scale_units": "xy",
+            "scale": 1.0,
+            "width": 0.004,
+            "headwidth": 4.0,
+            "headlength": 5.0,
+            "zorder": 4,
+        }
         zeros = np.zeros(n - 1)
         a["outgoing"] = ax.quiver(zeros, zeros, zeros, zeros, color=COLORS["tangent"], **quiver)
         a["incoming"] = ax.quiver(zeros, zeros, zeros, zeros, color="#66bb6a", **quiver)
         a["keys"] = ax.plot([], [], "o", color=COLORS["key"], markersize=7, zorder=6)[0]
-        a["selected"] = ax.plot([], [], "o", markerfacecolor="none", markeredgecolor="black",
-                                markersize=12, zorder=6)[0]
+        a["selected"] = ax.plot(
+            [], [], "o", markerfacecolor="none", markeredgecolor="black", markersize=12, zorder=6
+        )[0]
         a["label"] = self._caption_text(ax)
-        fig.legend(handles=[a["curve"], a["chords"], a["reference"], a["uniform"]],
-                   loc="upper right", bbox_to_anchor=(0.985, 0.995), ncols=4, fontsize=6.5,
-                   frameon=False)
+        fig.legend(
+            handles=[a["curve"], a["chords"], a["reference"], a["uniform"]],
+            loc="upper right",
+            bbox_to_anchor=(0.985, 0.995),
+            ncols=4,
+            fontsize=6.5,
+            frameon=False,
+        )
         self.vel = plot.DerivativeAxes(vel, key_times=self.times)
-        self.acc = plot.DerivativeAxes(acc, colors=(COLORS["acceleration"],),
-                                       key_times=self.times)
+        self.acc = plot.DerivativeAxes(acc, colors=(COLORS["acceleration"],), key_times=self.times)
         for panel in (self.vel, self.acc):
             panel.cursor.set_visible(False)
         self.axes = {"curve": ax, "velocity": vel, "acceleration": acc}
-        return [a["uniform"], a["reference"], a["chords"], a["curve"], a["outgoing"],
-                a["incoming"], a["keys"], a["selected"], *self.vel.artists,
-                *self.acc.artists]
+        return [
+            a["uniform"],
+            a["reference"],
+            a["chords"],
+            a["curve"],
+            a["outgoing"],
+            a["incoming"],
+            a["keys"],
+            a["selected"],
+            *self.vel.artists,
+            *self.acc.artists,
+        ]
 
     def _build_controls(self) -> list:
         n = self.times.size
@@ -841,10 +969,18 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
         self._control("time", time, self._on_time)
         for name, slider in (("tension", tension), ("continuity", continuity), ("bias", bias)):
             self._control(name, slider, self._on_tcb)
-        hint = widgets.HTML("<i style='color:#666'>drag the keys with the mouse (time and "
-                            "value)</i>")
-        return [widgets.HBox([widgets.VBox([widgets.HBox([key, uniform]), time, hint]),
-                              widgets.VBox([tension, continuity, bias])]), self.readout]
+        hint = widgets.HTML(
+            "<i style='color:#666'>drag the keys with the mouse (time and value)</i>"
+        )
+        return [
+            widgets.HBox(
+                [
+                    widgets.VBox([widgets.HBox([key, uniform]), time, hint]),
+                    widgets.VBox([tension, continuity, bias]),
+                ]
+            ),
+            self.readout,
+        ]
 
     # -- state ------------------------------------------------------------------------------
     def _apply(self, times=None, values=None) -> None:
@@ -880,8 +1016,9 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
     def _on_tcb(self, change) -> None:
         if self._quiet:
             return
-        tension, continuity, bias = (float(self.controls[name].value)
-                                     for name in ("tension", "continuity", "bias"))
+        tension, continuity, bias = (
+            float(self.controls[name].value) for name in ("tension", "continuity", "bias")
+        )
         curve = curves.KochanekBartels(self.times, self.values, tension, continuity, bias)
         self.tension, self.continuity, self.bias, self.curve = tension, continuity, bias, curve
         self._good_state()
@@ -910,12 +1047,16 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
     # -- drawing ----------------------------------------------------------------------------
     def caption(self) -> str:
         times, values, k, curve = self.times, self.values, self.key, self.curve
-        text = (f"key {k} at t = {times[k]:.2f}:  $P'_{{{k}}}$ = ({values[k + 1]:.2f} - "
-                f"{values[k - 1]:.2f}) / ({times[k + 1]:.2f} - {times[k - 1]:.2f}) = "
-                f"{float(curves.catmull_rom_tangents(times, values)[k]):.3f}")
+        text = (
+            f"key {k} at t = {times[k]:.2f}:  $P'_{{{k}}}$ = ({values[k + 1]:.2f} - "
+            f"{values[k - 1]:.2f}) / ({times[k + 1]:.2f} - {times[k - 1]:.2f}) = "
+            f"{float(curves.catmull_rom_tangents(times, values)[k]):.3f}"
+        )
         if not self.tension == self.continuity == self.bias == 0.0:
-            text += (f"\nKochanek-Bartels tangents: in {float(curve.incoming_tangents[k]):.3f},"
-                     f" out {float(curve.outgoing_tangents[k]):.3f}")
+            text += (
+                f"\nKochanek-Bartels tangents: in {float(curve.incoming_tangents[k]):.3f},"
+                f" out {float(curve.outgoing_tangents[k]):.3f}"
+            )
         return text
 
     def captions(self) -> list:
@@ -951,15 +1092,15 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
         self.readout.value = f"<div style='font-family:monospace;font-size:12px'>{text}</div>"
         samples = plot.PiecewiseSamples(times, SAMPLES)
         self.vel.set_data(samples.gapped_times, samples.gapped(curve.derivative(samples.times)))
-        self.acc.set_data(samples.gapped_times,
-                          samples.gapped(curve.derivative(samples.times, 2)))
+        self.acc.set_data(samples.gapped_times, samples.gapped(curve.derivative(samples.times, 2)))
         self.vel.keys.set_times(times)
         self.acc.keys.set_times(times)
         ax = self.axes["curve"]
         ends = np.concatenate([times[:-1] + r, times[1:] - r])
         tips = np.concatenate([values[:-1] + r * outgoing[:-1], values[1:] - r * incoming[1:]])
-        changed = plot.fit_limits(ax, x=np.concatenate([grid, ends]),
-                                  y=np.concatenate([a["curve"].get_ydata(), tips]))
+        changed = plot.fit_limits(
+            ax, x=np.concatenate([grid, ends]), y=np.concatenate([a["curve"].get_ydata(), tips])
+        )
         changed |= self.vel.fit() | self.acc.fit()
         self._draw(full or changed)
 
@@ -996,8 +1137,13 @@ class PolynomialExplorer(_FigureExplorer):
     figsize = (7.2, 4.6)
     VALUE_LIMITS = (-1.2, 2.2)
 
-    def __init__(self, count: int = 7, max_count: int = 15, spacing: str = "equal",
-                 interval: tuple[float, float] = (-1.0, 1.0)):
+    def __init__(
+        self,
+        count: int = 7,
+        max_count: int = 15,
+        spacing: str = "equal",
+        interval: tuple[float, float] = (-1.0, 1.0),
+    ):
         super().__init__()
         check_choice("spacing", spacing, ("equal", "chebyshev"))
         if not 2 <= int(count) <= int(max_count):
@@ -1014,8 +1160,10 @@ class PolynomialExplorer(_FigureExplorer):
             moving = self._build()
         count_slider = _int_slider("number of keys", self.count, 2, max_count)
         spacing_buttons = widgets.ToggleButtons(
-            options=[("equally spaced", "equal"), ("Chebyshev", "chebyshev")], value=spacing,
-            style={"button_width": "110px"})
+            options=[("equally spaced", "equal"), ("Chebyshev", "chebyshev")],
+            value=spacing,
+            style={"button_width": "110px"},
+        )
         self._control("count", count_slider, self._on_change)
         self._control("spacing", spacing_buttons, self._on_change)
         self._finish(moving, [widgets.HBox([count_slider, spacing_buttons, self.readout])])
@@ -1041,17 +1189,31 @@ class PolynomialExplorer(_FigureExplorer):
 
     def _build(self) -> list:
         fig = self.figure
-        grid = fig.add_gridspec(2, 1, height_ratios=[2.0, 1.0], hspace=0.3, left=0.09,
-                                right=0.98, top=0.94, bottom=0.1)
-        ax = plot.style_axes(fig.add_subplot(grid[0]), "Polynomial interpolation (Runge)", None,
-                             "P(x)")
+        grid = fig.add_gridspec(
+            2, 1, height_ratios=[2.0, 1.0], hspace=0.3, left=0.09, right=0.98, top=0.94, bottom=0.1
+        )
+        ax = plot.style_axes(
+            fig.add_subplot(grid[0]), "Polynomial interpolation (Runge)", None, "P(x)"
+        )
         vel = plot.style_axes(fig.add_subplot(grid[1], sharex=ax), None, "x (time)", "velocity")
         ax.tick_params(labelbottom=False)
-        ax.plot(self.grid, runge_function(self.grid), color="black", linewidth=2.4, alpha=0.25,
-                label="$f(x) = 1/(1+25x^2)$")
+        ax.plot(
+            self.grid,
+            runge_function(self.grid),
+            color="black",
+            linewidth=2.4,
+            alpha=0.25,
+            label="$f(x) = 1/(1+25x^2)$",
+        )
         a = self.artists
-        a["catmull_rom"] = ax.plot([], [], color=COLORS["tangent"], linestyle="--",
-                                   linewidth=1.2, label="Catmull-Rom (local)")[0]
+        a["catmull_rom"] = ax.plot(
+            [],
+            [],
+            color=COLORS["tangent"],
+            linestyle="--",
+            linewidth=1.2,
+            label="Catmull-Rom (local)",
+        )[0]
         a["curve"] = ax.plot([], [], color=COLORS["curve"], label="polynomial (global)")[0]
         a["keys"] = ax.plot([], [], "o", color=COLORS["key"], markersize=5, zorder=6)[0]
         a["label"] = self._caption_text(ax, 0.5, 0.97, ha="center", fontsize=8)
@@ -1059,9 +1221,13 @@ class PolynomialExplorer(_FigureExplorer):
         ax.set_xlim(*plot.padded_limits(*self.interval, 0.03))
         # fixed limits: the swings of many keys leave the frame (the readout gives the size)
         ax.set_ylim(*self.VALUE_LIMITS)
-        self.vel = plot.DerivativeAxes(vel, colors=(COLORS["curve"], COLORS["tangent"]),
-                                       labels=("polynomial", "Catmull-Rom"),
-                                       linestyles=("-", "--"), key_times=self.times)
+        self.vel = plot.DerivativeAxes(
+            vel,
+            colors=(COLORS["curve"], COLORS["tangent"]),
+            labels=("polynomial", "Catmull-Rom"),
+            linestyles=("-", "--"),
+            key_times=self.times,
+        )
         self.vel.cursor.set_visible(False)
         vel.set_yscale("symlog", linthresh=1.0)  # slopes grow from ~1 to ~500 with the keys
         vel.set_ylim(-1000.0, 1000.0)
@@ -1098,15 +1264,17 @@ class PolynomialExplorer(_FigureExplorer):
         a["keys"].set_data(self.times, self.values)
         self.readout.value = f"<div style='font-family:monospace'>{self.caption()}</div>"
         samples = plot.PiecewiseSamples(self.times, SAMPLES)
-        velocity = np.column_stack([self.polynomial.derivative(samples.times),
-                                    self.catmull_rom.derivative(samples.times)])
+        velocity = np.column_stack(
+            [self.polynomial.derivative(samples.times), self.catmull_rom.derivative(samples.times)]
+        )
         self.vel.set_data(samples.gapped_times, samples.gapped(velocity))
         self.vel.keys.set_times(self.times)
         self._draw(full)
 
 
-def polynomial_explorer(count: int = 7, max_count: int = 15,
-                        spacing: str = "equal") -> PolynomialExplorer:
+def polynomial_explorer(
+    count: int = 7, max_count: int = 15, spacing: str = "equal"
+) -> PolynomialExplorer:
     """Polynomial interpolation of Runge's function with a slider for the number of keys."""
     return PolynomialExplorer(count, max_count, spacing)
 
@@ -1139,44 +1307,79 @@ class BezierExplorer(_MouseDrag, _FigureExplorer):
     def _build(self) -> list:
         fig = self.figure
         degree = self.curve.degree
-        grid = fig.add_gridspec(2, 2, width_ratios=[1.5, 1.0], hspace=0.4, wspace=0.22,
-                                left=0.06, right=0.98, top=0.93, bottom=0.1)
-        ax = plot.style_axes(fig.add_subplot(grid[:, 0]),
-                             f"Bezier curve of degree {degree} (drag the control points)",
-                             "x", "y")
-        basis = plot.style_axes(fig.add_subplot(grid[0, 1]), "Bernstein weights $B_{i,n}(u)$",
-                                None, None)
-        vel = plot.style_axes(fig.add_subplot(grid[1, 1], sharex=basis), None, "u",
-                              "velocity dP/du")
+        grid = fig.add_gridspec(
+            2,
+            2,
+            width_ratios=[1.5, 1.0],
+            hspace=0.4,
+            wspace=0.22,
+            left=0.06,
+            right=0.98,
+            top=0.93,
+            bottom=0.1,
+        )
+        ax = plot.style_axes(
+            fig.add_subplot(grid[:, 0]),
+            f"Bezier curve of degree {degree} (drag the control points)",
+            "x",
+            "y",
+        )
+        basis = plot.style_axes(
+            fig.add_subplot(grid[0, 1]), "Bernstein weights $B_{i,n}(u)$", None, None
+        )
+        vel = plot.style_axes(
+            fig.add_subplot(grid[1, 1], sharex=basis), None, "u", "velocity dP/du"
+        )
         a = self.artists
         a["curve"] = ax.plot([], [], color=COLORS["curve"], linewidth=2.0, zorder=3)[0]
         a["levels"] = []
         for k in range(degree):
             color = LEVEL_COLORS[k % len(LEVEL_COLORS)]
             style = {"markersize": 7 if k == 0 else 4.5, "linewidth": 1.3 if k == 0 else 1.0}
-            a["levels"].append(ax.plot([], [], "o-", color=color, zorder=4 + 0.1 * k,
-                                       label="control polygon" if k == 0 else f"level {k}",
-                                       **style)[0])
-        a["point"] = ax.plot([], [], "o", color=COLORS["key"], markersize=8, zorder=6,
-                             label="P(u)")[0]
+            a["levels"].append(
+                ax.plot(
+                    [],
+                    [],
+                    "o-",
+                    color=color,
+                    zorder=4 + 0.1 * k,
+                    label="control polygon" if k == 0 else f"level {k}",
+                    **style,
+                )[0]
+            )
+        a["point"] = ax.plot(
+            [], [], "o", color=COLORS["key"], markersize=8, zorder=6, label="P(u)"
+        )[0]
         a["label"] = self._caption_text(ax, 0.01, 0.99)
         ax.legend(loc="lower right", fontsize=6.5)
         self._fit_plane(ax)
         for i in range(degree + 1):
-            basis.plot(self.grid, curves.bernstein(degree, i, self.grid), linewidth=1.2,
-                       color=plot.basis_color(i, degree + 1))
+            basis.plot(
+                self.grid,
+                curves.bernstein(degree, i, self.grid),
+                linewidth=1.2,
+                color=plot.basis_color(i, degree + 1),
+            )
         basis.set_xlim(-0.02, 1.02)
         basis.set_ylim(-0.05, 1.08)
         a["u_cursor"] = basis.axvline(self.u, color=COLORS["cursor"], linewidth=1)
         colors = [plot.basis_color(i, degree + 1) for i in range(degree + 1)]
-        a["weights"] = basis.scatter(np.zeros(degree + 1), np.zeros(degree + 1), c=colors, s=22,
-                                     zorder=5)
-        self.vel = plot.DerivativeAxes(vel, colors=(COLORS["curve"], COLORS["acceleration"]),
-                                       labels=("dx/du", "dy/du"))
+        a["weights"] = basis.scatter(
+            np.zeros(degree + 1), np.zeros(degree + 1), c=colors, s=22, zorder=5
+        )
+        self.vel = plot.DerivativeAxes(
+            vel, colors=(COLORS["curve"], COLORS["acceleration"]), labels=("dx/du", "dy/du")
+        )
         vel.legend(loc="upper right", ncols=2)
         self.axes = {"curve": ax, "basis": basis, "velocity": vel}
-        return [a["curve"], *a["levels"], a["point"], a["u_cursor"], a["weights"],
-                *self.vel.artists]
+        return [
+            a["curve"],
+            *a["levels"],
+            a["point"],
+            a["u_cursor"],
+            a["weights"],
+            *self.vel.artists,
+        ]
 
     def _fit_plane(self, ax) -> bool:
         xy = np.vstack([self.points, self.curve(self.grid)])
@@ -1191,8 +1394,10 @@ class BezierExplorer(_MouseDrag, _FigureExplorer):
 
     def caption(self) -> str:
         point = curves.de_casteljau(self.points, self.u)[-1][0]
-        return (f"u = {self.u:.2f}: P(u) = ({point[0]:.3f}, {point[1]:.3f})\n"
-                f"{self.curve.degree} levels of linear interpolation")
+        return (
+            f"u = {self.u:.2f}: P(u) = ({point[0]:.3f}, {point[1]:.3f})\n"
+            f"{self.curve.degree} levels of linear interpolation"
+        )
 
     def captions(self) -> list:
         return [(self.artists["label"], self.caption())]
@@ -1218,8 +1423,10 @@ class BezierExplorer(_MouseDrag, _FigureExplorer):
             line.set_data(level[:, 0], level[:, 1])
         point = levels[-1][0]
         a["point"].set_data([point[0]], [point[1]])
-        self.readout.value = (f"<div style='font-family:monospace'>"
-                              f"{html.escape(self.caption()).replace(chr(10), '; ')}</div>")
+        self.readout.value = (
+            f"<div style='font-family:monospace'>"
+            f"{html.escape(self.caption()).replace(chr(10), '; ')}</div>"
+        )
         a["u_cursor"].set_xdata([u, u])
         weights = [float(curves.bernstein(degree, i, u)) for i in range(degree + 1)]
         a["weights"].set_offsets(np.column_stack([np.full(degree + 1, u), weights]))
@@ -1294,54 +1501,89 @@ class BSplineExplorer(_MouseDrag, _FigureExplorer):
     # -- building ---------------------------------------------------------------------------
     def _build(self) -> list:
         fig = self.figure
-        grid = fig.add_gridspec(3, 2, width_ratios=[1.3, 1.0], height_ratios=[1.3, 1.0, 1.0],
-                                hspace=0.45, wspace=0.22, left=0.06, right=0.98, top=0.94,
-                                bottom=0.08)
-        ax = plot.style_axes(fig.add_subplot(grid[:, 0]), "B-spline (drag the control points)",
-                             "x", "y")
-        basis = plot.style_axes(fig.add_subplot(grid[0, 1]), "basis $N_{i,p}(u)$ and knots",
-                                None, None)
-        vel = plot.style_axes(fig.add_subplot(grid[1, 1], sharex=basis), None, None,
-                              "velocity")
-        acc = plot.style_axes(fig.add_subplot(grid[2, 1], sharex=basis), None, "u",
-                              "acceleration")
+        grid = fig.add_gridspec(
+            3,
+            2,
+            width_ratios=[1.3, 1.0],
+            height_ratios=[1.3, 1.0, 1.0],
+            hspace=0.45,
+            wspace=0.22,
+            left=0.06,
+            right=0.98,
+            top=0.94,
+            bottom=0.08,
+        )
+        ax = plot.style_axes(
+            fig.add_subplot(grid[:, 0]), "B-spline (drag the control points)", "x", "y"
+        )
+        basis = plot.style_axes(
+            fig.add_subplot(grid[0, 1]), "basis $N_{i,p}(u)$ and knots", None, None
+        )
+        vel = plot.style_axes(fig.add_subplot(grid[1, 1], sharex=basis), None, None, "velocity")
+        acc = plot.style_axes(fig.add_subplot(grid[2, 1], sharex=basis), None, "u", "acceleration")
         basis.tick_params(labelbottom=False)
         vel.tick_params(labelbottom=False)
         a = self.artists
         count = self.points.shape[0]
-        a["polygon"] = ax.plot([], [], "o-", color=COLORS["polygon"], linewidth=1.0,
-                               markersize=7, zorder=4, label="control points")[0]
-        a["curve"] = ax.plot([], [], color=COLORS["curve"], linewidth=2.0, zorder=3,
-                             label="curve")[0]
-        a["knot_points"] = ax.plot([], [], "D", color="black", markersize=4, zorder=5,
-                                   label="P(knot)")[0]
+        a["polygon"] = ax.plot(
+            [],
+            [],
+            "o-",
+            color=COLORS["polygon"],
+            linewidth=1.0,
+            markersize=7,
+            zorder=4,
+            label="control points",
+        )[0]
+        a["curve"] = ax.plot([], [], color=COLORS["curve"], linewidth=2.0, zorder=3, label="curve")[
+            0
+        ]
+        a["knot_points"] = ax.plot(
+            [], [], "D", color="black", markersize=4, zorder=5, label="P(knot)"
+        )[0]
         ax.legend(loc="lower right", fontsize=6.5)
-        a["basis"] = [basis.plot([], [], linewidth=1.2, color=plot.basis_color(i, count))[0]
-                      for i in range(count)]
-        a["knot_marks"] = basis.plot([], [], "^", color="black", markersize=5, zorder=5,
-                                     clip_on=False)[0]
-        a["moved_knot"] = basis.plot([], [], "^", color=COLORS["key"], markersize=8, zorder=6,
-                                     clip_on=False)[0]
+        a["basis"] = [
+            basis.plot([], [], linewidth=1.2, color=plot.basis_color(i, count))[0]
+            for i in range(count)
+        ]
+        a["knot_marks"] = basis.plot(
+            [], [], "^", color="black", markersize=5, zorder=5, clip_on=False
+        )[0]
+        a["moved_knot"] = basis.plot(
+            [], [], "^", color=COLORS["key"], markersize=8, zorder=6, clip_on=False
+        )[0]
         a["knot_lines"] = plot.KeyLines(basis, [])
         basis.set_ylim(-0.06, 1.08)
-        self.vel = plot.DerivativeAxes(vel, colors=(COLORS["curve"], COLORS["acceleration"]),
-                                       labels=("x", "y"))
-        self.acc = plot.DerivativeAxes(acc, colors=(COLORS["curve"], COLORS["acceleration"]),
-                                       labels=("x", "y"))
+        self.vel = plot.DerivativeAxes(
+            vel, colors=(COLORS["curve"], COLORS["acceleration"]), labels=("x", "y")
+        )
+        self.acc = plot.DerivativeAxes(
+            acc, colors=(COLORS["curve"], COLORS["acceleration"]), labels=("x", "y")
+        )
         vel.legend(loc="upper right", ncols=2)
         for panel in (self.vel, self.acc):
             panel.cursor.set_visible(False)
         self.axes = {"curve": ax, "basis": basis, "velocity": vel, "acceleration": acc}
-        return [a["polygon"], a["curve"], a["knot_points"], *a["basis"], a["knot_marks"],
-                a["moved_knot"], a["knot_lines"].collection, *self.vel.artists,
-                *self.acc.artists]
+        return [
+            a["polygon"],
+            a["curve"],
+            a["knot_points"],
+            *a["basis"],
+            a["knot_marks"],
+            a["moved_knot"],
+            a["knot_lines"].collection,
+            *self.vel.artists,
+            *self.acc.artists,
+        ]
 
     def _build_controls(self) -> list:
         count = self.points.shape[0]
         degree = _int_slider("degree p", self.degree, 1, min(5, count - 1))
-        mode = widgets.ToggleButtons(options=[("clamped uniform", "uniform"),
-                                              ("move a knot", "moved")], value=self.mode,
-                                     style={"button_width": "110px"})
+        mode = widgets.ToggleButtons(
+            options=[("clamped uniform", "uniform"), ("move a knot", "moved")],
+            value=self.mode,
+            style={"button_width": "110px"},
+        )
         knot = _float_slider("inner knot", self.knot_value, 0.0, 1.0, 0.01)
         knot.disabled = True
         self._control("degree", degree, self._on_change)
@@ -1416,13 +1658,18 @@ class BSplineExplorer(_MouseDrag, _FigureExplorer):
 
     def _knots_html(self, knots: np.ndarray) -> str:
         moved = self.moved_index() if self.mode == "moved" else -1
-        entries = [f"<b style='color:{COLORS['key']}'>{_num(k, 2)}</b>" if i == moved
-                   else _num(k, 2) for i, k in enumerate(knots)]
-        values, repeats = np.unique(knots[self.degree + 1: knots.size - self.degree - 1],
-                                    return_counts=True)
+        entries = [
+            f"<b style='color:{COLORS['key']}'>{_num(k, 2)}</b>" if i == moved else _num(k, 2)
+            for i, k in enumerate(knots)
+        ]
+        values, repeats = np.unique(
+            knots[self.degree + 1 : knots.size - self.degree - 1], return_counts=True
+        )
         p = self.degree
-        joins = ", ".join(f"u = {_num(v, 2)}: C{p - m}" if p - m >= 0 else f"u = {_num(v, 2)}: "
-                          "not continuous" for v, m in zip(values, repeats, strict=True))
+        joins = ", ".join(
+            f"u = {_num(v, 2)}: C{p - m}" if p - m >= 0 else f"u = {_num(v, 2)}: not continuous"
+            for v, m in zip(values, repeats, strict=True)
+        )
         return (
             "<div style='font-family:monospace;font-size:11px;line-height:1.5'>"
             f"degree p = {p}, {self.points.shape[0]} points, {knots.size} knots:<br>"
@@ -1434,8 +1681,15 @@ class BSplineExplorer(_MouseDrag, _FigureExplorer):
 
 
 def bspline_explorer(
-    points: ArrayLike = ((0.0, 0.0), (0.6, 2.0), (2.0, 2.6), (3.0, 0.6), (4.2, 0.2),
-                         (5.0, 2.2), (6.2, 1.8)),
+    points: ArrayLike = (
+        (0.0, 0.0),
+        (0.6, 2.0),
+        (2.0, 2.6),
+        (3.0, 0.6),
+        (4.2, 0.2),
+        (5.0, 2.2),
+        (6.2, 1.8),
+    ),
     degree: int = 3,
 ) -> BSplineExplorer:
     """A B-spline with degree and knot controls, basis functions and derivatives."""
@@ -1454,8 +1708,12 @@ class LocalGlobalExplorer(_FigureExplorer):
     """
 
     figsize = (9.0, 4.5)
-    TITLES = ("Catmull-Rom (local)", "polynomial (global)", "Bezier (global)",
-              "cubic B-spline (local support)")
+    TITLES = (
+        "Catmull-Rom (local)",
+        "polynomial (global)",
+        "Bezier (global)",
+        "cubic B-spline (local support)",
+    )
 
     def __init__(self, times, values, key: int = 3, value: float | None = None):
         super().__init__()
@@ -1500,8 +1758,10 @@ class LocalGlobalExplorer(_FigureExplorer):
         for name in ("catmull-rom", "polynomial"):
             curve = methods[name]
             result[name] = {
-                "x": self.grid_t, "y": curve(self.grid_t),
-                "vx": st.gapped_times, "vy": st.gapped(curve.derivative(st.times)),
+                "x": self.grid_t,
+                "y": curve(self.grid_t),
+                "vx": st.gapped_times,
+                "vy": st.gapped(curve.derivative(st.times)),
             }
         bspline = methods["bspline"]
         knots = np.unique(np.asarray(bspline.knots))
@@ -1512,7 +1772,8 @@ class LocalGlobalExplorer(_FigureExplorer):
             u = self.grid_u if samples is None else samples.times
             velocity = curve.derivative(u)[:, 1]
             result[name] = {
-                "x": xy[:, 0], "y": xy[:, 1],
+                "x": xy[:, 0],
+                "y": xy[:, 1],
                 "vx": u if samples is None else samples.gapped_times,
                 "vy": velocity if samples is None else samples.gapped(velocity),
             }
@@ -1521,19 +1782,32 @@ class LocalGlobalExplorer(_FigureExplorer):
 
     def _build(self) -> list:
         fig = self.figure
-        grid = fig.add_gridspec(2, 4, height_ratios=[1.6, 1.0], hspace=0.38, wspace=0.28,
-                                left=0.06, right=0.99, top=0.93, bottom=0.1)
+        grid = fig.add_gridspec(
+            2,
+            4,
+            height_ratios=[1.6, 1.0],
+            hspace=0.38,
+            wspace=0.28,
+            left=0.06,
+            right=0.99,
+            top=0.93,
+            bottom=0.1,
+        )
         a = self.artists
         self.axes = {"curves": [], "velocities": []}
         moving = []
         names = ("catmull-rom", "polynomial", "bezier", "bspline")
         for col, name in enumerate(names):
-            ax = plot.style_axes(fig.add_subplot(grid[0, col]), self.TITLES[col], None,
-                                 "P" if col == 0 else None)
+            ax = plot.style_axes(
+                fig.add_subplot(grid[0, col]), self.TITLES[col], None, "P" if col == 0 else None
+            )
             parametric = name in ("bezier", "bspline")
-            vel = plot.style_axes(fig.add_subplot(grid[1, col]), None,
-                                  "u" if parametric else "time t",
-                                  "dy/du" if parametric else "dP/dt")
+            vel = plot.style_axes(
+                fig.add_subplot(grid[1, col]),
+                None,
+                "u" if parametric else "time t",
+                "dy/du" if parametric else "dP/dt",
+            )
             old = self.old[name]
             ax.plot(old["x"], old["y"], color=COLORS["old"], linestyle="--", linewidth=1.2)
             vel.plot(old["vx"], old["vy"], color=COLORS["old"], linestyle="--", linewidth=1.0)
@@ -1544,12 +1818,26 @@ class LocalGlobalExplorer(_FigureExplorer):
                 moving.append(polygon)
                 a[f"{name}_polygon"] = polygon
             keys = ax.plot([], [], "o", color=COLORS["key"], markersize=4.5, zorder=5)[0]
-            ring = ax.plot([], [], "o", markerfacecolor="none", markeredgecolor="black",
-                           markersize=10, zorder=6)[0]
+            ring = ax.plot(
+                [],
+                [],
+                "o",
+                markerfacecolor="none",
+                markeredgecolor="black",
+                markersize=10,
+                zorder=6,
+            )[0]
             label = self._caption_text(ax, 0.02, 0.97, fontsize=7)
-            panel = plot.DerivativeAxes(vel, key_times=(
-                self.old["bspline"]["knots"] if name == "bspline" else
-                () if name == "bezier" else self.times))
+            panel = plot.DerivativeAxes(
+                vel,
+                key_times=(
+                    self.old["bspline"]["knots"]
+                    if name == "bspline"
+                    else ()
+                    if name == "bezier"
+                    else self.times
+                ),
+            )
             panel.cursor.set_visible(False)
             a[f"{name}_band"], a[f"{name}_curve"] = band, line
             a[f"{name}_keys"], a[f"{name}_ring"], a[f"{name}_label"] = keys, ring, label
@@ -1613,8 +1901,9 @@ class LocalGlobalExplorer(_FigureExplorer):
                 x0, x1 = float(old["x"][moved].min()), float(old["x"][moved].max())
                 plot.set_span(a[f"{name}_band"], x0, x1)
                 everywhere = moved.mean() > 0.97
-                self.changes[name] = ("changed: everywhere" if everywhere else
-                                      f"changed: {x0:.1f} < t < {x1:.1f}")
+                self.changes[name] = (
+                    "changed: everywhere" if everywhere else f"changed: {x0:.1f} < t < {x1:.1f}"
+                )
             else:
                 plot.set_span(a[f"{name}_band"], None, None)
                 self.changes[name] = "unchanged"
@@ -1626,15 +1915,19 @@ class LocalGlobalExplorer(_FigureExplorer):
         self.readout.value = (
             f"<div style='font-family:monospace'>key {self.key} moved from "
             f"{_num(self.original[self.key], 2)} to {_num(self.values[self.key], 2)}: "
-            + "; ".join(f"{title.split(' (')[0]} {self.changes[name].replace('<', '&lt;')}"
-                        for title, name in zip(self.TITLES, self.changes, strict=True))
+            + "; ".join(
+                f"{title.split(' (')[0]} {self.changes[name].replace('<', '&lt;')}"
+                for title, name in zip(self.TITLES, self.changes, strict=True)
+            )
             + "</div>"
         )
         self._draw(full or changed)
 
     def captions(self) -> list:
-        return [(self.artists[f"{name}_label"], text.replace(": ", ":\n"))
-                for name, text in self.changes.items()]
+        return [
+            (self.artists[f"{name}_label"], text.replace(": ", ":\n"))
+            for name, text in self.changes.items()
+        ]
 
     def _fit_reach(self) -> bool:
         """Fit the limits to the curves before and now (when another key is chosen); then
@@ -1642,10 +1935,16 @@ class LocalGlobalExplorer(_FigureExplorer):
         now = self.evaluate(self.values)
         for col, name in enumerate(("catmull-rom", "polynomial", "bezier", "bspline")):
             both = (self.old[name], now[name])
-            plot.set_limits(self.axes["curves"][col],
-                            y=np.concatenate([r["y"] for r in both] + [self.values]), margin=0.22)
-            plot.set_limits(self.axes["velocities"][col], x=both[0]["vx"],
-                            y=np.concatenate([r["vy"] for r in both]))
+            plot.set_limits(
+                self.axes["curves"][col],
+                y=np.concatenate([r["y"] for r in both] + [self.values]),
+                margin=0.22,
+            )
+            plot.set_limits(
+                self.axes["velocities"][col],
+                x=both[0]["vx"],
+                y=np.concatenate([r["vy"] for r in both]),
+            )
         self._reach_key = self.key
         return True
 
@@ -1674,8 +1973,12 @@ DEFAULT_AVARS = {
     "camera": ((0, 1, 2, 3, 4, 5), (2.5, 2.5, 4.0, 5.5, 6.5, 6.5), "catmull-rom"),
 }
 AVAR_LABELS = {
-    "x": "position x (m)", "y": "position y (m)", "angle": "orientation (deg)",
-    "squash": "shape: squash", "light": "light (0..1)", "camera": "camera x (m)",
+    "x": "position x (m)",
+    "y": "position y (m)",
+    "angle": "orientation (deg)",
+    "squash": "shape: squash",
+    "light": "light (0..1)",
+    "camera": "camera x (m)",
 }
 _INTERPOLATIONS = {"linear": curves.Linear, "catmull-rom": curves.CatmullRom}
 
@@ -1685,12 +1988,31 @@ def _car_parts():
     from matplotlib.patches import Circle, Polygon, Rectangle
 
     return {
-        "cone": Polygon([(0.9, 0.5), (2.6, 1.0), (2.6, 0.0)], closed=True, facecolor="#ffd54f",
-                        edgecolor="none", alpha=0.0, zorder=2),
-        "body": Rectangle((-0.95, 0.22), 1.9, 0.45, facecolor="#c62828", edgecolor="#5d1010",
-                          linewidth=1.0, zorder=3),
-        "cabin": Polygon([(-0.55, 0.67), (-0.3, 1.02), (0.35, 1.02), (0.6, 0.67)], closed=True,
-                         facecolor="#90caf9", edgecolor="#5d1010", linewidth=1.0, zorder=3),
+        "cone": Polygon(
+            [(0.9, 0.5), (2.6, 1.0), (2.6, 0.0)],
+            closed=True,
+            facecolor="#ffd54f",
+            edgecolor="none",
+            alpha=0.0,
+            zorder=2,
+        ),
+        "body": Rectangle(
+            (-0.95, 0.22),
+            1.9,
+            0.45,
+            facecolor="#c62828",
+            edgecolor="#5d1010",
+            linewidth=1.0,
+            zorder=3,
+        ),
+        "cabin": Polygon(
+            [(-0.55, 0.67), (-0.3, 1.02), (0.35, 1.02), (0.6, 0.67)],
+            closed=True,
+            facecolor="#90caf9",
+            edgecolor="#5d1010",
+            linewidth=1.0,
+            zorder=3,
+        ),
         "rear": Circle((-0.55, 0.2), 0.2, facecolor="#212121", zorder=4),
         "front": Circle((0.55, 0.2), 0.2, facecolor="#212121", zorder=4),
         "lamp": Circle((0.9, 0.5), 0.08, facecolor="#fff59d", edgecolor="#795548", zorder=4),
@@ -1749,8 +2071,17 @@ class AvarsExplorer(_FigureExplorer):
         from matplotlib.patches import Rectangle
 
         fig = self.figure
-        grid = fig.add_gridspec(4, 2, height_ratios=[2.3, 1.0, 1.0, 1.0], hspace=0.55,
-                                wspace=0.18, left=0.07, right=0.98, top=0.95, bottom=0.07)
+        grid = fig.add_gridspec(
+            4,
+            2,
+            height_ratios=[2.3, 1.0, 1.0, 1.0],
+            hspace=0.55,
+            wspace=0.18,
+            left=0.07,
+            right=0.98,
+            top=0.95,
+            bottom=0.07,
+        )
         scene = fig.add_subplot(grid[0, :])
         plot.style_axes(scene, "scene: the object state is a snapshot of its avars")
         scene.grid(False)
@@ -1765,8 +2096,17 @@ class AvarsExplorer(_FigureExplorer):
         for patch in self.parts.values():
             scene.add_patch(patch)
         a.update({f"car_{name}": patch for name, patch in self.parts.items()})
-        a["camera"] = Rectangle((0, 0), 6.0, 2.4, fill=False, edgecolor="#455a64",
-                                linestyle="--", linewidth=1.2, zorder=5)
+        top = scene.get_ylim()[1]
+        a["camera"] = Rectangle(
+            (0.0, -0.3),
+            6.0,
+            top - 0.12 + 0.3,
+            fill=False,
+            edgecolor="#455a64",
+            linestyle="--",
+            linewidth=1.2,
+            zorder=5,
+        )
         scene.add_patch(a["camera"])
         a["clock"] = self._caption_text(scene, 0.01, 0.95, fontsize=8)
         self.timeline = {}
@@ -1800,20 +2140,29 @@ class AvarsExplorer(_FigureExplorer):
         for name, entry in self.timeline.items():
             y = self.curves[name](self.grid_t)
             entry["curve"].set_data(self.grid_t, y)
-            changed |= plot.fit_limits(entry["axes"], y=np.append(y, self.keys[name][1]),
-                                       margin=0.18)
+            changed |= plot.fit_limits(
+                entry["axes"], y=np.append(y, self.keys[name][1]), margin=0.18
+            )
         return changed
 
     def _build_controls(self) -> list:
         step = 1.0 / self.fps
         time = _float_slider("time t (s)", self.t, self.start, self.end, step, width="420px")
         frames = int(round((self.end - self.start) * self.fps))
-        play = widgets.Play(value=int(round((self.t - self.start) * self.fps)), min=0,
-                            max=frames, step=1, interval=int(1000 / self.fps),
-                            description="play")
-        method = _dropdown("interpolate", [("as keyed", "keyed"), ("all linear", "linear"),
-                                           ("all Catmull-Rom", "catmull-rom")],
-                           self.interpolation, width="260px")
+        play = widgets.Play(
+            value=int(round((self.t - self.start) * self.fps)),
+            min=0,
+            max=frames,
+            step=1,
+            interval=int(1000 / self.fps),
+            description="play",
+        )
+        method = _dropdown(
+            "interpolate",
+            [("as keyed", "keyed"), ("all linear", "linear"), ("all Catmull-Rom", "catmull-rom")],
+            self.interpolation,
+            width="260px",
+        )
         method.style = {"description_width": "75px"}
         self._control("t", time, self._on_time)
         self._control("play", play, self._on_play)
@@ -1849,8 +2198,12 @@ class AvarsExplorer(_FigureExplorer):
         from matplotlib.transforms import Affine2D
 
         squash = max(state["squash"], 1e-3)
-        return (Affine2D().scale(1.0 / squash, squash).rotate_deg(state["angle"])
-                .translate(state["x"], state["y"]))
+        return (
+            Affine2D()
+            .scale(1.0 / squash, squash)
+            .rotate_deg(state["angle"])
+            .translate(state["x"], state["y"])
+        )
 
     def update(self, full: bool = False) -> None:
         """Place the car, its light and the camera frame at time t; move the cursors."""
@@ -1864,7 +2217,6 @@ class AvarsExplorer(_FigureExplorer):
         self.parts["cone"].set_alpha(0.65 * light)
         self.parts["lamp"].set_facecolor((1.0, 0.96 - 0.3 * (1 - light), 0.6 * light + 0.2))
         a["camera"].set_x(state["camera"] - 3.0)
-        a["camera"].set_y(-0.2)
         for name, entry in self.timeline.items():
             entry["cursor"].set_xdata([t, t])
             entry["dot"].set_data([t], [state[name]])
@@ -1876,19 +2228,22 @@ class AvarsExplorer(_FigureExplorer):
         return [(self.artists["clock"], f"t = {self.t:.2f} s")]
 
     def _state_html(self, t: float, state: dict) -> str:
-        units = {"x": " m", "y": " m", "angle": "&deg;", "squash": "", "light": "",
-                 "camera": " m"}
+        units = {"x": " m", "y": " m", "angle": "&deg;", "squash": "", "light": "", "camera": " m"}
         cells = "".join(
             f"<td style='padding:0 8px'><b>{html.escape(name)}</b> = {_num(value, 2)}"
-            f"{units[name]}</td>" for name, value in state.items()
+            f"{units[name]}</td>"
+            for name, value in state.items()
         )
-        return ("<div style='font-family:monospace;font-size:12px'>state at t = "
-                f"{_num(t, 2)} s: <table style='display:inline-table'><tr>{cells}</tr></table>"
-                "</div>")
+        return (
+            "<div style='font-family:monospace;font-size:12px'>state at t = "
+            f"{_num(t, 2)} s: <table style='display:inline-table'><tr>{cells}</tr></table>"
+            "</div>"
+        )
 
 
-def avars_explorer(t: float = 1.5, interpolation: str = "keyed",
-                   avars: dict | None = None) -> AvarsExplorer:
+def avars_explorer(
+    t: float = 1.5, interpolation: str = "keyed", avars: dict | None = None
+) -> AvarsExplorer:
     """A small scene whose avars (position, orientation, shape, light, camera) are key-framed
     and shown on a timeline; a time slider scrubs and the scene moves."""
     return AvarsExplorer(avars, t, interpolation)

@@ -103,5 +103,6 @@ def test_hermite_explorer_follows_slider_and_mouse(page, jupyterlab, shots):
     assert screenshot_changes(after_slider, after_drag) > 0.002
 
     assert dragged["error"] is None
+    page.wait_for_timeout(1500)  # a kernel that died on the last change shows by now
     assert errors_on_page(page) == []
     shots.take(page, "final")

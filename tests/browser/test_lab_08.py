@@ -63,5 +63,6 @@ def test_pitch_slider_turns_the_3d_view(page, jupyterlab, shots):
     assert float(handle.get_attribute("aria-valuenow")) > pitch
     assert view.get_attribute("src") != source
     assert screenshot_changes(before, after) > 0.01
+    page.wait_for_timeout(1500)  # a kernel that died on the last change shows by now
     assert errors_on_page(page) == []
     shots.take(page, "final")
