@@ -93,7 +93,7 @@ def _drag_case(steps: int) -> Latency:
 
 def run(quick: bool = False) -> list:
     """One Latency row per explorer control (median and 95th percentile, ms)."""
-    steps = 8 if quick else 60
+    steps = 4 if quick else 60
     rows = []
     for name, factory, control, values in _cases():
         explorer = _live(factory())
@@ -102,7 +102,7 @@ def run(quick: bool = False) -> list:
         def step(i, widget=widget, values=values):
             widget.value = values[i % values.size].item()
 
-        rows.append(latency(name, step, n=steps, target_ms=TARGET_MS, warmup=2))
+        rows.append(latency(name, step, n=steps, target_ms=TARGET_MS, warmup=1 if quick else 3))
         if explorer.last_error is not None:  # a benchmark that hit a bad state is no benchmark
             raise RuntimeError(f"{name}: the explorer showed an error: {explorer.last_error}")
     rows.append(_drag_case(steps))

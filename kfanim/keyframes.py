@@ -54,6 +54,7 @@ __all__ = [
     "Animation",
     "Samples",
     "save_animation",
+    "dumps_animation",
     "load_animation",
     "loads_animation",
     "default_animation",
@@ -1348,6 +1349,13 @@ def _write_text(file, text: str) -> None:
     file.write(text)
 
 
+def dumps_animation(animation: Animation) -> str:
+    """The text that ``save_animation`` writes (for a download link or an upload round trip)."""
+    if not isinstance(animation, Animation):
+        raise TypeError(f"animation must be an Animation; got {type(animation).__name__}")
+    return _dumps(animation.to_dict())
+
+
 def save_animation(animation: Animation, path: str | os.PathLike) -> None:
     """Write ``animation`` as JSON, atomically.
 
@@ -1355,10 +1363,8 @@ def save_animation(animation: Animation, path: str | os.PathLike) -> None:
     replaces ``path`` with ``os.replace``. If anything fails, the old file is untouched and the
     temporary file is removed. Floats are written with ``repr``, so they load back exactly.
     """
-    if not isinstance(animation, Animation):
-        raise TypeError(f"animation must be an Animation; got {type(animation).__name__}")
+    text = dumps_animation(animation)
     path = os.fspath(path)
-    text = _dumps(animation.to_dict())
     descriptor, temp = _open_temp(path)
     try:
         with os.fdopen(descriptor, "w", encoding="utf-8", newline="\n") as file:

@@ -14,6 +14,7 @@ up along +y (yaw axis), wings along x (pitch axis); centred on its bounding box,
 
 from __future__ import annotations
 
+import functools
 import os
 import re
 import struct
@@ -24,6 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._validate import as_float_array, check_finite
+from .rotations import apply_rigid
 
 __all__ = ["Mesh", "load_mesh", "save_mesh", "default_mesh", "DEFAULT_MESH_AXES"]
 
@@ -125,21 +127,24 @@ class Mesh:
             raise ValueError(f"scale must be a number or a 3-vector; got shape {factors.shape}")
         check_finite("scale", factors)
         linear = matrix * np.broadcast_to(factors, (3,))[None, :]
-        if out is None:
-            out = np.empty_like(self._vertices)
-        elif out.shape != self._vertices.shape or out.dtype != np.float64:
-            raise ValueError(
-                f"out must be a float64 array of shape {self._vertices.shape}; "
-                f"got {out.dtype} of shape {out.shape}"
-            )
-        np.matmul(self._vertices, linear.T, out=out)
+        shift = np.zeros(3)
         if translation is not None:
             shift = as_float_array("translation", translation)
             if shift.shape != (3,):
                 raise ValueError(f"translation must have shape (3,); got shape {shift.shape}")
             check_finite("translation", shift)
-            out += shift
-        return out
+        if out is None:
+            out = np.empty_like(self._vertices)
+        elif (
+            out.shape != self._vertices.shape
+            or out.dtype != np.float64
+            or not out.flags.c_contiguous
+        ):
+            raise ValueError(
+                f"out must be a C-contiguous float64 array of shape {self._vertices.shape}; "
+                f"got {out.dtype} of shape {out.shape}"
+            )
+        return apply_rigid(linear, shift, self._vertices, out=out)  # blocked, cache-friendly
 
     def normalized(self, size: float = 1.0) -> Mesh:
         """A new mesh centred on its bounding box with its longest side ``size``."""
@@ -166,8 +171,12 @@ def _check_indices(faces: np.ndarray, count: int, what: str, where: str = "") ->
 
 
 # -- files ------------------------------------------------------------------------------------
+@functools.cache
 def default_mesh() -> Mesh:
-    """The bundled airplane (no download): nose +z, up +y, wings along x, longest side 1."""
+    """The bundled airplane (no download): nose +z, up +y, wings along x, longest side 1.
+
+    Read once and shared: a ``Mesh`` never changes (its arrays are read-only).
+    """
     return load_mesh(_DATA / _DEFAULT_MESH_FILE)
 
 
@@ -252,7 +261,10 @@ def _read_obj(data: bytes):
                         f"{count} vertices are defined before this line (indices 1..{count})"
                     )
                 corners.append(resolved)
-            faces.extend(_fan(corners))
+            if len(corners) == 3:
+                faces.append(corners)
+            else:
+                faces.extend(_fan(corners))
     if not vertices:
         raise ValueError("it has no vertices ('v x y z' lines)")
     return np.array(vertices), np.array(faces, dtype=np.int64).reshape(-1, 3)

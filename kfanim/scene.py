@@ -164,7 +164,8 @@ class Viewer:
     quality : int
         JPEG quality of the image backend's live picture.
     multi_samples : int
-        Anti-aliasing samples per pixel (0 = off: several times faster in software rendering).
+        Anti-aliasing samples per pixel. 0 (off) by default: with software rendering (Mesa)
+        4 samples cost about four times the render time of the whole scene.
     """
 
     def __init__(
@@ -174,7 +175,7 @@ class Viewer:
         shape: tuple[int, int] = (1, 1),
         backend_name: str | None = None,
         quality: int = 90,
-        multi_samples: int = 4,
+        multi_samples: int = 0,
     ) -> None:
         self.backend = backend() if backend_name is None else backend_name
         check_choice("backend_name", self.backend, BACKENDS)
@@ -250,16 +251,21 @@ class Viewer:
         """Three nested gimbal rings for Euler angles of ``order`` (see ``GimbalRig``)."""
         return GimbalRig(self, order=order, **options)
 
-    def add_title(self, text: str, font_size: int = 8):
-        """A caption at the top of the current sub-view; change it with ``set_title``."""
-        return self.plotter.add_text(
-            text, position="upper_edge", font_size=font_size, color="#333333"
-        )
+    def add_title(self, text: str, font_size: int = 9):
+        """A caption at the top left of the current sub-view; change it with ``set_title``.
+
+        A plain text actor at a pixel position (a corner annotation re-fits its font on every
+        render, which costs as much as drawing the mesh).
+        """
+        rows = self.shape[0]
+        top = self.size[1] // rows - int(2.8 * font_size)
+        return self.plotter.add_text(text, position=(8, top), font_size=font_size,
+                                     color="#333333")  # fmt: skip
 
     @staticmethod
     def set_title(title, text: str) -> None:
         """New text for a caption made by ``add_title``."""
-        title.set_text("upper_edge", text)
+        title.SetInput(text)
 
     def add_path(self, points: ArrayLike, color: str = COLORS["path"], width: float = 3.0):
         """A polyline (for example the path of the nose tip); returns its PolyData."""
@@ -606,8 +612,12 @@ def pose_strip(
 
     stack = np.asarray(matrices, dtype=float).reshape(-1, 3, 3)
     mesh = default_mesh() if mesh is None else mesh
-    viewer = Viewer(size=(size[0] * len(stack), size[1]), shape=(1, len(stack)),
-                    backend_name="image")  # fmt: skip
+    viewer = Viewer(
+        size=(size[0] * len(stack), size[1]),
+        shape=(1, len(stack)),
+        backend_name="image",
+        multi_samples=8,
+    )  # one still picture: smooth edges
     for index, matrix in enumerate(stack):
         viewer.subplot(index)
         if ghost_first and index > 0:

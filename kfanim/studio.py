@@ -22,7 +22,6 @@ from __future__ import annotations
 import base64
 import html
 import io
-import json
 import re
 import tempfile
 from pathlib import Path
@@ -32,7 +31,13 @@ import numpy as np
 import pyvista as pv
 
 from . import plot, scene
-from .keyframes import Animation, KeyframeError, default_animation, loads_animation
+from .keyframes import (
+    Animation,
+    KeyframeError,
+    default_animation,
+    dumps_animation,
+    loads_animation,
+)
 from .mesh import Mesh, default_mesh, load_mesh
 from .render import (
     VIEW_DIRECTION,
@@ -115,7 +120,8 @@ def snap_time(time: float, fps: float) -> float:
     return max(0.0, round(float(time) * fps) / fps)
 
 
-def _mesh_name(name: str) -> str:
+def _file_name(name: str) -> str:
+    """A safe file name made from an animation's name."""
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("._") or "animation"
 
 
@@ -624,8 +630,8 @@ class Studio(Explorer):
         self.viewer.set_visible(self.ghosts, True)
 
     def _update_download(self) -> None:
-        text = json.dumps(self.animation.to_dict(), indent=1) + "\n"
-        name = _mesh_name(self.animation.name) + ".json"
+        text = dumps_animation(self.animation)
+        name = _file_name(self.animation.name) + ".json"
         self.download.value = _data_link(
             text.encode("utf-8"), "application/json", name, "Save animation (JSON)"
         )
@@ -802,7 +808,7 @@ class Studio(Explorer):
 
     def render_file(self, suffix: str = ".gif", size: tuple[int, int] | None = None) -> Path:
         """Render the animation to a GIF or MP4 in the studio's scratch folder; offer it."""
-        name = _mesh_name(self.animation.name) + suffix
+        name = _file_name(self.animation.name) + suffix
         path = Path(self._scratch.name) / name
         self.render_progress.value = 0
 

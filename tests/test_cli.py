@@ -210,3 +210,16 @@ def test_render_animation_validates_its_arguments(tmp_path):
     with pytest.raises(ValueError, match=r"size must be two integers \(width, height\)"):
         render.render_animation(animation, mesh, tmp_path / "a.gif", size=(10,))
     assert not list(tmp_path.iterdir())
+
+
+def test_an_interrupted_render_leaves_no_file(tmp_path):
+    def stop(done, total):
+        if done == 3:
+            raise KeyboardInterrupt
+
+    out = tmp_path / "cut.gif"
+    with pytest.raises(KeyboardInterrupt):
+        render.render_animation(
+            short_animation(), kf.default_mesh(), out, fps=4, size=(32, 24), progress=stop
+        )
+    assert list(tmp_path.iterdir()) == []  # neither the file nor its partial copy

@@ -510,3 +510,12 @@ def test_default_animation_flies_nose_first_along_its_path():
     angle = np.degrees(np.arccos(np.clip(np.sum(nose * direction, axis=1), -1.0, 1.0)))
     assert np.median(angle) < 3.0 and angle.max() < 20.0
     assert np.abs(np.diff(samples.avars["orientation"], axis=0)).max() < 0.1  # smooth angles
+
+
+def test_dumps_animation_is_what_save_writes(tmp_path):
+    animation = kfanim.default_animation()
+    path = tmp_path / "a.json"
+    kfanim.save_animation(animation, path)
+    text = kfanim.dumps_animation(animation)
+    assert path.read_text(encoding="utf-8") == text
+    assert kfanim.loads_animation(text).to_dict() == animation.to_dict()

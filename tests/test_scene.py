@@ -222,3 +222,13 @@ def test_pose_strip_is_one_png_with_one_view_per_matrix():
     assert pixels.shape == (90, 300, 3)
     thirds = [pixels[:, i * 100 : (i + 1) * 100] for i in range(3)]
     assert not np.array_equal(thirds[0], thirds[1])
+
+
+def test_the_scene_benchmark_runs_in_quick_mode():
+    """It runs and gives one latency row per 3D explorer (the speed itself is not tested)."""
+    from benchmarks import bench_scene
+    from benchmarks._harness import Latency
+
+    rows = bench_scene.run(quick=True)
+    assert len(rows) == 7 and all(isinstance(row, Latency) for row in rows)
+    assert all(row.target_ms == 50.0 and row.median_ms > 0 for row in rows)

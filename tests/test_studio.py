@@ -315,6 +315,12 @@ def broken_files():
     short = default_dict()
     short["tracks"][0]["values"][3] = [1.0, 2.0]
     cases["length.json"] = (json.dumps(short).encode(), "values")
+    missing = default_dict()
+    del missing["tracks"]
+    cases["missing.json"] = (json.dumps(missing).encode(), "tracks")
+    no_times = default_dict()
+    del no_times["tracks"][2]["times"]
+    cases["no-times.json"] = (json.dumps(no_times).encode(), "times")
     extra = default_dict()
     extra["colour"] = "red"
     cases["extra.json"] = (json.dumps(extra).encode(), "colour")
@@ -374,6 +380,7 @@ TETRAHEDRON_OBJ = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 
     [
         ("bad.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", r"bad\.obj"),
         ("empty.stl", b"", r"empty\.stl"),
+        ("noise.ply", bytes(range(256)) * 4, r"noise\.ply"),
         ("notes.txt", b"hello", r"notes\.txt: a mesh file must end in \.obj, \.ply, \.stl"),
         ("huge.obj", b"#" * (st.Studio.MAX_MESH_BYTES + 1), r"huge\.obj: the file is too large"),
     ],
@@ -446,3 +453,39 @@ def test_follow_puts_the_camera_on_the_object_and_back(studio):
     np.testing.assert_allclose(studio.viewer.plotter.camera.focal_point, position, atol=1e-9)
     studio.follow.value = False
     np.testing.assert_allclose(studio.viewer.plotter.camera.position, overview, atol=1e-9)
+
+
+def test_widget_callbacks_may_render_on_another_thread(studio):
+    """JupyterLab 4.6 runs widget callbacks on a kernel subshell thread, cells on the main one."""
+    import threading
+
+    from kfanim.widgets.application import keypress_explorer
+
+    explorer = keypress_explorer()
+    try:
+        pictures = []
+
+        def scrub(frame):
+            studio.frame.value = frame
+            explorer.frame.value = frame
+            pictures.append((studio.viewer.pixels().mean(), explorer.viewer.pixels().mean()))
+
+        for frame in (40, 80):
+            worker = threading.Thread(target=scrub, args=(frame,))
+            worker.start()
+            worker.join()
+            scrub(frame + 5)  # and back on the main thread
+        assert len(pictures) == 4
+        assert all(a > 200 and b > 200 for a, b in pictures), pictures  # white, not GL garbage
+    finally:
+        explorer.viewer.close()
+
+
+def test_the_latency_benchmark_runs():
+    from benchmarks import bench_studio
+    from benchmarks._harness import Latency
+
+    rows = bench_studio.run(quick=True)
+    assert [row.name for row in rows][0] == "studio: time slider -> 3D view + timeline"
+    assert all(isinstance(row, Latency) and row.target_ms == 50.0 for row in rows)
+    assert all(row.median_ms > 0 for row in rows)  # timed, not judged: speed is make bench's

@@ -94,6 +94,7 @@ def test_display_bundle_has_widget_text_and_png(factory):
     assert explorer.figure.canvas in explorer.view.children
     assert explorer.status in explorer.view.children
     assert explorer.last_error is None
+    assert explorer.figure.canvas._data_url == "data:image/png;base64," + bundle["image/png"]
 
 
 @pytest.mark.parametrize("factory", FACTORIES, ids=lambda f: f.__name__)
@@ -577,3 +578,39 @@ def test_local_global_shading_shows_where_each_curve_changed():
     assert band.get_x() + band.get_width() == pytest.approx(x1, abs=0.05)
     explorer.controls["reset"].click()
     assert not explorer.artists["bspline_band"].get_visible()
+
+
+# -- static picture and benchmark -----------------------------------------------------------
+
+
+def test_snapshot_draws_the_captions_only_into_the_picture():
+    explorer = widgets.linear_explorer(t=2.7)
+    label = explorer.artists["label"]
+    assert not label.get_visible()
+    shown = []
+    explorer.figure.canvas.mpl_connect(
+        "draw_event", lambda event: shown.append((label.get_visible(), label.get_text()))
+    )
+    explorer.snapshot_png()
+    assert shown == [(True, "t = 2.70: segment 2, u = 0.40")]
+    assert not label.get_visible()  # the live canvas stays free of slow text
+
+
+def test_a_browser_view_makes_every_frame_go_out():
+    explorer = widgets.bezier_explorer()
+    sent = []
+    explorer.figure.canvas.send_binary = lambda data: sent.append(len(data))
+    explorer.controls["u"].value = 0.5
+    assert sent == []  # no front-end yet: render only
+    explorer.figure.canvas._handle_custom_msg({"type": "initialized"}, [])
+    explorer.controls["u"].value = 0.6
+    assert len(sent) == 1 and sent[0] > 0
+
+
+def test_bench_explorers_quick_run_gives_a_row_per_case():
+    from benchmarks import bench_explorers
+    from benchmarks._harness import Latency
+
+    rows = bench_explorers.run(quick=True)
+    assert len(rows) == 12
+    assert all(isinstance(row, Latency) and row.median_ms > 0 for row in rows)

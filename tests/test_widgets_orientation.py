@@ -82,7 +82,9 @@ def test_two_rigid_transformations_compose_to_a_rigid_one(rigid):
     first = Rotation.from_euler("xyz", [30.0, -45.0, 100.0], degrees=True)
     second = Rotation.from_euler("xyz", [-60.0, 20.0, 5.0], degrees=True)
     t1, t2 = np.array([0.5, -0.2, 0.1]), np.array([0.0, 0.3, -0.4])
-    expected = second.apply(first.apply(np.array(MESH.vertices)) + t1) + t2  # x -> R2 (R1 x + t1) + t2
+    expected = (
+        second.apply(first.apply(np.array(MESH.vertices)) + t1) + t2
+    )  # x -> R2 (R1 x + t1) + t2
     assert np.allclose(points(rigid, "mesh"), expected, atol=1e-9)
     expect_pose(rigid, "first", first.as_matrix(), t1)
     assert rigid.viewer._actors[id(rigid.meshes["first"])].visibility is True
@@ -266,7 +268,8 @@ def euler_lerp():
 
 def scipy_paths(start, end, u, order="yxz"):
     """The Euler-angle lerp and the slerp between two keys, by scipy."""
-    lerped = Rotation.from_euler(order.upper(), (1 - u) * np.asarray(start) + u * np.asarray(end))
+    w = np.asarray(u, dtype=float)[..., None]
+    lerped = Rotation.from_euler(order.upper(), (1 - w) * np.asarray(start) + w * np.asarray(end))
     keys = Rotation.from_euler(order.upper(), np.stack([start, end]))
     return lerped.as_matrix(), Slerp([0.0, 1.0], keys)(u).as_matrix()
 

@@ -206,6 +206,17 @@ class _FigureExplorer(Explorer):
         """``(text artist, string)`` pairs describing the current state (for the picture)."""
         return []
 
+    def _repr_mimebundle_(self, include=None, exclude=None):
+        bundle = super()._repr_mimebundle_(include=include, exclude=exclude)
+        # The same picture as the canvas' saved state: a front-end that restores the widgets
+        # without a kernel (nbviewer, JupyterLab before running) then shows it in the canvas.
+        canvas = self.figure.canvas
+        if hasattr(canvas, "syncing_data_url"):
+            canvas.syncing_data_url = True
+            canvas._data_url = "data:image/png;base64," + bundle["image/png"]
+            canvas.syncing_data_url = False
+        return bundle
+
     def snapshot_png(self) -> bytes:
         shown = self.captions()
         for text, value in shown:
@@ -273,7 +284,7 @@ class _MouseDrag:
 
     @guarded
     def _on_motion(self, event) -> None:
-        if self._drag is None:
+        if self._drag is None or event.x is None or event.y is None:
             return
         kind, index, ax = self._drag
         x, y = ax.transData.inverted().transform((event.x, event.y)) + self._grab
@@ -2109,6 +2120,7 @@ class AvarsExplorer(_FigureExplorer):
         )
         scene.add_patch(a["camera"])
         a["clock"] = self._caption_text(scene, 0.01, 0.95, fontsize=8)
+        self.axes = {"scene": scene}
         self.timeline = {}
         names = list(DEFAULT_AVARS)
         grid_t = np.linspace(self.start, self.end, SAMPLES)
@@ -2128,6 +2140,7 @@ class AvarsExplorer(_FigureExplorer):
             else:
                 ax.set_xlabel("time t (s)", fontsize=7)
             self.timeline[name] = {"axes": ax, "curve": line, "cursor": cursor, "dot": dot}
+            self.axes[name] = ax
             a[f"{name}_curve"], a[f"{name}_cursor"], a[f"{name}_dot"] = line, cursor, dot
         moving = [*self.parts.values(), a["camera"]]
         for entry in self.timeline.values():
@@ -2209,8 +2222,7 @@ class AvarsExplorer(_FigureExplorer):
         """Place the car, its light and the camera frame at time t; move the cursors."""
         t, a = self.t, self.artists
         state = self.snapshot(t)
-        scene = self.timeline["x"]["axes"]  # any: for transData of the scene use parts' axes
-        transform = self.car_transform(state) + self.parts["body"].axes.transData
+        transform = self.car_transform(state) + self.axes["scene"].transData
         for patch in self.parts.values():
             patch.set_transform(transform)
         light = min(max(state["light"], 0.0), 1.0)
@@ -2220,7 +2232,6 @@ class AvarsExplorer(_FigureExplorer):
         for name, entry in self.timeline.items():
             entry["cursor"].set_xdata([t, t])
             entry["dot"].set_data([t], [state[name]])
-        del scene
         self.readout.value = self._state_html(t, state)
         self._draw(full)
 

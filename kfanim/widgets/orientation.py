@@ -44,6 +44,7 @@ __all__ = [
     "interpolation_comparison_explorer",
     "ORIENTATION_METHODS",
     "orientation_path",
+    "orientation_track",
 ]
 
 SAMPLES = 121  # samples over u for the plots and the drawn paths
@@ -70,7 +71,12 @@ def orientation_path(
     ``method`` is a ``Track`` orientation interpolation ("matrix-lerp", "matrix-lerp-reortho",
     "euler-lerp", "slerp"): the keys sit at times 0 and 1 of an orientation track.
     """
-    track = Track(
+    return orientation_track(start, end, method, order).matrices(u)
+
+
+def orientation_track(start: ArrayLike, end: ArrayLike, method: str, order: str = "yxz") -> Track:
+    """The orientation ``Track`` with keys ``start`` at t = 0 and ``end`` at t = 1."""
+    return Track(
         "orientation",
         [0.0, 1.0],
         np.stack([np.asarray(start, dtype=float), np.asarray(end, dtype=float)]),
@@ -78,7 +84,6 @@ def orientation_path(
         kind="orientation",
         options={"order": order, "convention": "euler"},
     )
-    return track.matrices(u)
 
 
 # -- small helpers ----------------------------------------------------------------------------
@@ -172,7 +177,7 @@ class SceneExplorer(Explorer):
     The static picture is the scene's screenshot (and the 2D figure below it, if any).
     """
 
-    def __init__(self, mesh: Mesh | None, size, shape=(1, 1), multi_samples: int = 4) -> None:
+    def __init__(self, mesh: Mesh | None, size, shape=(1, 1), multi_samples: int = 0) -> None:
         super().__init__()
         self.mesh = default_mesh() if mesh is None else mesh
         self.viewer = scene.Viewer(size=size, shape=shape, multi_samples=multi_samples)
@@ -670,10 +675,12 @@ class FixedEulerExplorer(SceneExplorer):
         self.axes["fixed"].update(fixed)
         self.axes["euler"].update(euler)
         difference = float(np.abs(fixed - euler).max())
-        g = GREEK
+        values = [float(self.controls[f"angle{k}"].value) for k in range(3)]
+        degrees = [f"{_num(d, 0)}\u00b0" for d in values]
+        forward, backward = ", ".join(degrees), ", ".join(degrees[::-1])
         v = self.viewer
-        v.set_title(self.titles["fixed"], f"fixed angles {order} ({g[0]}, {g[1]}, {g[2]})")
-        v.set_title(self.titles["euler"], f"Euler angles {order[::-1]} ({g[2]}, {g[1]}, {g[0]})")
+        v.set_title(self.titles["fixed"], f"fixed angles {order} ({forward})")
+        v.set_title(self.titles["euler"], f"Euler angles {order[::-1]} ({backward})")
         self.readout.value = (
             f"<div style='font-size:13px'>left: fixed angles {order} ({GREEK[0]}, {GREEK[1]}, "
             f"{GREEK[2]}); right: Euler angles {order[::-1]} ({GREEK[2]}, {GREEK[1]}, "
@@ -727,10 +734,10 @@ class GimbalExplorer(SceneExplorer):
                                                layout=widgets.Layout(width="200px"))  # fmt: skip
         self.controls["lock"].on_click(self._on_lock)
         v = self.viewer
-        scene.WorldAxes(v, length=1.25, labels=True)
+        scene.WorldAxes(v, length=1.0, labels=True)
         self.rig = v.add_gimbal_rig(order)
         self._add_mesh("mesh")
-        v.look_at(position=(2.1, 1.4, 2.5))
+        v.look_at(position=(2.3, 1.55, 2.75))
         self.readout = widgets.HTML()
         controls = widgets.VBox([*(self.controls[f"angle{k}"] for k in range(3)), self.gauge,
                                  self.controls["lock"], self.readout])  # fmt: skip
@@ -832,7 +839,7 @@ class _KeysExplorer(SceneExplorer):
         self.paths, self.markers = {}, {}
         for index, (label, method) in enumerate(self.METHODS):
             v.subplot(index)
-            v.add_title(label)
+            v.add_title(label.replace("re-orthonormalize", "re-ortho"))
             scene.WorldAxes(v, length=0.8, labels=False)
             if self.GHOSTS:
                 for key in ("start", "end"):
@@ -854,8 +861,7 @@ class _KeysExplorer(SceneExplorer):
 
     def path(self, method: str, u: ArrayLike) -> np.ndarray:
         """The interpolated matrices of ``method`` at ``u`` (core: an orientation Track)."""
-        start, end = self.keys
-        return orientation_path(start, end, u, method, self.order)
+        return self.tracks[method].matrices(u)
 
     @guarded
     def _on_keys(self, change) -> None:
@@ -865,6 +871,7 @@ class _KeysExplorer(SceneExplorer):
     def _set_keys(self) -> None:
         u = np.linspace(0.0, 1.0, SAMPLES)
         start, end = self.keys
+        self.tracks = {m: orientation_track(start, end, m, self.order) for _, m in self.METHODS}
         key_matrices = rotations.euler_angles(np.stack([start, end]), self.order)
         for _, method in self.METHODS:
             if self.GHOSTS:
@@ -892,7 +899,7 @@ class EulerInterpolationExplorer(_KeysExplorer):
     METHODS = (("Euler-angle lerp", "euler-lerp"), ("slerp", "slerp"))
 
     def __init__(self, start=None, end=None, order="yxz", u=0.5, mesh=None,
-                 size=(720, 340)) -> None:  # fmt: skip
+                 size=(680, 320)) -> None:  # fmt: skip
         super().__init__(start, end, order, u, mesh, size, _euler_presets())
         self.readout = widgets.HTML()
         controls = widgets.VBox([self.controls["keys"], self.controls["u"], self.readout])
@@ -901,18 +908,23 @@ class EulerInterpolationExplorer(_KeysExplorer):
         self._set_keys()
         self.update()
 
-    def _update(self) -> None:
-        u = self._update_poses()
-        start, end = self.keys
+    def _set_keys(self) -> None:
+        super()._set_keys()
         samples = np.linspace(0.0, 1.0, SAMPLES)
-        turned = {
+        start, end = self.keys
+        self.turned = {  # degrees turned in all: the angular speed (core) integrated over u
             method: float(np.degrees(np.trapezoid(
                 rotations.angular_speed(self.path(method, samples), samples), samples)))
             for _, method in self.METHODS
         }  # fmt: skip
-        between = float(np.degrees(rotations.rotation_angle(
+        self.between = float(np.degrees(rotations.rotation_angle(
             *rotations.euler_angles(np.stack([start, end]), self.order))))  # fmt: skip
-        lerped = (1.0 - u) * np.degrees(start) + u * np.degrees(end)
+
+    def _update(self) -> None:
+        u = self._update_poses()
+        start, end = self.keys
+        turned, between = self.turned, self.between
+        lerped = np.degrees(self.tracks["euler-lerp"](u))
         self.readout.value = (
             f"<div style='font-size:13px'>keys {self.order}: "
             f"({', '.join(_num(a, 0) for a in np.degrees(start))})&deg; &rarr; "

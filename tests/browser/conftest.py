@@ -180,6 +180,7 @@ def running_jupyterlab(root: Path, home: Path) -> Iterator[Server]:
         "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}", "--ServerApp.port_retries=0",
         f"--ServerApp.token={token}", f"--ServerApp.root_dir={root}",
         f"--LabApp.workspaces_dir={workspaces}", "--LabApp.expose_app_in_browser=True",
+        f"--FileCheckpoints.checkpoint_dir={home / 'checkpoints'}",
         "--LabApp.news_url=", "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
         *root_flag(),
     ]  # fmt: skip

@@ -1,19 +1,23 @@
 """Lesson 08 in a real JupyterLab and chromium: run all cells, turn the gimbal's pitch.
 
-The student moves the pitch slider of the gimbal explorer with the keyboard; its 3D view (the
-rendered image of the scene: the tests run the "image" 3D backend) must change, and no cell may
-show an error.
+The student moves the pitch slider of the gimbal explorer with the keyboard. Its 3D view (the
+rendered picture of the scene: the tests run the "image" 3D backend) must change, and must show
+the new pitch: it is compared with a picture of the same angles rendered here, in the test's own
+process. No cell may show an error, and the kernel must not die.
 """
 
 from __future__ import annotations
 
+import io
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from .conftest import (
     errors_on_page,
+    kernel_eval,
     open_notebook,
     run_all_cells,
     screenshot_changes,
@@ -23,27 +27,70 @@ from .conftest import (
 
 NOTEBOOK = "08_gimbal_lock"
 REPO = Path(__file__).resolve().parents[2]
+MARK = "kfanim-under-test"  # a CSS class the test puts on the explorer's view
 
 pytestmark = pytest.mark.skipif(
     not (REPO / "notebooks" / f"{NOTEBOOK}.ipynb").exists(),
     reason=f"notebooks/{NOTEBOOK}.ipynb is not written yet",
 )
 
+# Kernel side: mark the notebook's first gimbal explorer (by cell order) so the page can find it.
+FIND_EXPLORER = f"""
+import gc as _gc, json as _json
+from IPython import get_ipython as _ip
+from kfanim.widgets import GimbalExplorer as _Gimbal
+_out = _ip().user_ns.get("Out", {{}})
+_found = [v for _, v in sorted(_out.items()) if isinstance(v, _Gimbal)]
+_found = _found or [o for o in _gc.get_objects() if isinstance(o, _Gimbal)]
+_kfanim_under_test = _found[0]
+_kfanim_under_test.view.add_class("{MARK}")
+print(_json.dumps(len(_found)))
+"""
+STATE = """
+import json as _json
+import numpy as _np
+from kfanim import default_mesh as _default_mesh
+_e = _kfanim_under_test
+print(_json.dumps({
+    "angles": [float(a) for a in _e.angles()],
+    "order": _e.order,
+    "size": list(_e.viewer.size),
+    "default_mesh": bool(_np.array_equal(_e.mesh.vertices, _default_mesh().vertices)),
+    "error": _e.last_error,
+}))
+"""
+
+
+def reference_view(state: dict) -> np.ndarray:
+    """The gimbal at the kernel's angles, rendered in this process: what the view must show."""
+    from PIL import Image
+
+    from kfanim.widgets import GimbalExplorer
+
+    explorer = GimbalExplorer(state["angles"], state["order"], size=tuple(state["size"]))
+    return np.asarray(Image.open(io.BytesIO(explorer.viewer.screenshot())).convert("RGB"))
+
+
+def far_pixels(png: bytes, reference: np.ndarray) -> float:
+    """Fraction of the view's pixels far (> 40 of 255) from the reference picture's."""
+    from PIL import Image
+
+    shown = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+    height, width = reference.shape[:2]
+    assert shown.shape[0] >= height - 1 and shown.shape[1] >= width - 1, shown.shape
+    shown = shown[:height, :width]
+    reference = reference[: shown.shape[0], : shown.shape[1]]
+    difference = np.abs(shown.astype(int) - reference.astype(int)).max(axis=-1)
+    return float(np.mean(difference > 40))
+
 
 def test_pitch_slider_turns_the_3d_view(page, jupyterlab, shots):
     open_notebook(page, jupyterlab, NOTEBOOK)
     run_all_cells(page)
     assert errors_on_page(page) == []
+    assert kernel_eval(page, FIND_EXPLORER) >= 1
 
-    # The first output that has a pitch slider and a rendered 3D view is the gimbal explorer.
-    pitch_sliders = page.locator(".widget-slider", has_text=re.compile("pitch", re.IGNORECASE))
-    explorer = (
-        page.locator(".jp-OutputArea-output")
-        .filter(has=pitch_sliders)
-        .filter(has=page.locator("img.widget-image"))
-    )
-    assert explorer.count() >= 1, "no output with a pitch slider and a 3D view"
-    explorer = explorer.first
+    explorer = page.locator(f".{MARK}")
     explorer.scroll_into_view_if_needed()
     view = explorer.locator("img.widget-image").first
     view.wait_for()
@@ -52,17 +99,27 @@ def test_pitch_slider_turns_the_3d_view(page, jupyterlab, shots):
     before = wait_until_stable(view)
     source = view.get_attribute("src")
     pitch = float(handle.get_attribute("aria-valuenow"))
+    start = kernel_eval(page, STATE)
     shots.take(explorer, "run-all")
 
     handle.focus()
     for _ in range(40):  # 1 degree a step
         page.keyboard.press("ArrowRight")
-    after = wait_until_changed(view, before)
+    wait_until_changed(view, before)
+    page.wait_for_timeout(1500)  # the last of the queued renders; a kernel that died shows now
+    after = wait_until_stable(view)
     shots.take(explorer, "after-pitch")
+    assert errors_on_page(page) == []
 
-    assert float(handle.get_attribute("aria-valuenow")) > pitch
+    state = kernel_eval(page, STATE)
+    assert float(handle.get_attribute("aria-valuenow")) == pytest.approx(pitch + 40.0)
+    assert np.degrees(state["angles"][1]) == pytest.approx(pitch + 40.0)
     assert view.get_attribute("src") != source
     assert screenshot_changes(before, after) > 0.01
-    page.wait_for_timeout(1500)  # a kernel that died on the last change shows by now
-    assert errors_on_page(page) == []
+    assert state["error"] is None
+    if state["default_mesh"]:
+        # The view shows the new pitch (not a stale or garbled render of the old one).
+        assert far_pixels(before, reference_view(start)) < 0.02
+        assert far_pixels(after, reference_view(state)) < 0.02
+        assert far_pixels(after, reference_view(start)) > 0.04
     shots.take(page, "final")

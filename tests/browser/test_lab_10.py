@@ -18,7 +18,7 @@ from .conftest import (
     wait_until_changed,
     wait_until_stable,
 )
-from .test_voila_studio import drag_slider, readout
+from .test_voila_studio import drag_slider, looks_rendered, readout
 
 
 def test_lesson_10_key_press_play_and_scrub(jupyterlab, page, shots):
@@ -55,6 +55,8 @@ def test_lesson_10_key_press_play_and_scrub(jupyterlab, page, shots):
         changed = screenshot_changes(after_yaw, view.screenshot())
     shots.take(explorer, "playing")
     assert changed > 0.0, "the 3D view did not change while playing"
+    # JupyterLab sends widget messages to a kernel subshell (another thread): still a scene
+    assert looks_rendered(view.screenshot())
     play.locator("button:has(.fa-pause)").click()
     paused = wait_until_stable(view, timeout=15)
 
@@ -65,4 +67,5 @@ def test_lesson_10_key_press_play_and_scrub(jupyterlab, page, shots):
     shots.take(explorer, "scrubbed")
     assert readout(slider) != frame_before
     assert screenshot_changes(paused, scrubbed) > 0.0
+    assert looks_rendered(scrubbed) and looks_rendered(after_key)
     assert errors_on_page(page) == []

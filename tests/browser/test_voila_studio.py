@@ -33,6 +33,17 @@ def voila_errors(page, uncaught) -> list[str]:
     return page.evaluate(VOILA_ERRORS_JS) + [f"uncaught: {e}" for e in uncaught]
 
 
+def looks_rendered(png: bytes) -> bool:
+    """A real scene: mostly the white background (a broken GL context gives black noise)."""
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    pixels = np.asarray(Image.open(io.BytesIO(png)).convert("L"))
+    return float(np.mean(pixels > 230)) > 0.5
+
+
 def drag_slider(page, slider, dx: float) -> None:
     handle = slider.locator(".noUi-handle").first
     box = handle.bounding_box()
@@ -73,6 +84,7 @@ def test_studio_plays_and_scrubs_in_voila(voila, page, shots):
         changed = screenshot_changes(start, view.screenshot())
     shots.take(page, "playing")
     assert changed > 0.0, "the 3D view did not change while playing"
+    assert looks_rendered(view.screenshot())
     play.locator("button:has(.fa-pause)").click()
     paused = wait_until_stable(view, timeout=15)
     slider = studio.locator(".widget-slider").first
@@ -84,4 +96,5 @@ def test_studio_plays_and_scrubs_in_voila(voila, page, shots):
     shots.take(page, "scrubbed")
     assert readout(slider) != frame_before
     assert screenshot_changes(paused, scrubbed) > 0.0
+    assert looks_rendered(scrubbed)
     assert voila_errors(page, uncaught) == []
