@@ -193,6 +193,7 @@ class Viewer:
         self._image: widgets.Image | None = None
         self._trame_widget = None
         self._pixels = None
+        self._stale = False
         self._default_cameras: dict[int, object] = {}
         self._drag: tuple[float, float] | None = None
         self._events = []
@@ -335,18 +336,22 @@ class Viewer:
         self.plotter.render_window.Render()
         self.renders += 1
         self._pixels = None
+        self._stale = False
 
     def render(self) -> None:
         """Render the scene and push the new picture to the widget."""
-        self._render_window()
-        if self.backend == "image" and self._image is not None:
-            self._image.value = self._encode(self.pixels(), "jpeg")
-        elif self._trame_widget is not None:
+        if self._trame_widget is not None:  # the trame server renders and sends the picture
+            self._stale = True
+            self.renders += 1
             self._trame_widget.viewer.update()
+            return
+        self._render_window()
+        if self._image is not None:
+            self._image.value = self._encode(self.pixels(), "jpeg")
 
     def pixels(self) -> np.ndarray:
         """The last rendered picture as an (height, width, 3) uint8 array (top row first)."""
-        if self.renders == 0:
+        if self.renders == 0 or self._stale:
             self._render_window()
         if self._pixels is None:
             from vtkmodules.util.numpy_support import vtk_to_numpy
