@@ -80,17 +80,21 @@ def format_duration(seconds: float) -> str:
     return f"{seconds / 1e-9:.3g} ns"
 
 
-def _table(header: Sequence[str], body: list[list[str]], name_width: int) -> list[str]:
-    """Columns padded to their widest cell; the first column to ``name_width``."""
-    widths = [name_width] + [
-        max(len(row[i]) for row in [list(header), *body]) for i in range(1, len(header))
+def _table(
+    header: Sequence[str], body: list[list[str]], name_width: int, left: set[int] = frozenset()
+) -> list[str]:
+    """Columns padded to their widest cell, the first one to ``name_width``; text columns (the
+    first and those in ``left``) flush left, numbers flush right."""
+    rows = [list(header), *body]
+    widths = [name_width] + [max(len(row[i]) for row in rows) for i in range(1, len(header))]
+    left = {0, *left}
+    lines = [
+        " | ".join(
+            cell.ljust(width) if i in left else cell.rjust(width)
+            for i, (cell, width) in enumerate(zip(row, widths, strict=True))
+        )
+        for row in rows
     ]
-    lines = []
-    for row in [list(header), *body]:
-        cells = [row[0].ljust(widths[0])] + [
-            c.rjust(w) for c, w in zip(row[1:], widths[1:], strict=True)
-        ]
-        lines.append(" | ".join(cells))
     lines.insert(1, "-+-".join("-" * w for w in widths))
     return lines
 
@@ -119,7 +123,7 @@ def format_table(rows: Sequence[Comparison | Latency], failures: Sequence[Failur
             ]
             for r in comparisons
         ]
-        lines += _table([*header, "target", "met"], body, name_width)
+        lines += _table([*header, "target", "met"], body, name_width, left={2})
     if latencies:
         if lines:
             lines.append("")

@@ -4,7 +4,8 @@
     python docs/make_images.py --check  (exit 1 if the pictures or the map are out of date)
 
 For each ``notebooks/NN_*.ipynb`` and ``notebooks/studio.ipynb`` the picture is the image/png
-output of the cell tagged ``readme-image`` or, without a tag, the largest image/png output. It
+output of the cell tagged ``readme-image`` or, without a tag, the static picture of the first
+explorer (a widget output) or, without one, the largest image/png output. It
 is shrunk to at most 480 px wide and written to ``docs/images/NN.png`` (``studio.png``). A
 notebook with no picture of its own (the index) gets a contact sheet of the other lessons'.
 The lesson map in README.md, between the ``lesson-map`` markers, is then rewritten from the
@@ -28,6 +29,7 @@ NOTEBOOKS = REPO / "notebooks"
 IMAGES = REPO / "docs" / "images"
 README = REPO / "README.md"
 TAG = "readme-image"
+WIDGET = "application/vnd.jupyter.widget-view+json"
 WIDTH = 480  # pixels, the widest picture kept
 START, END = "<!-- lesson-map: start (docs/make_images.py) -->", "<!-- lesson-map: end -->"
 
@@ -65,9 +67,15 @@ def stored_pngs(cell: dict) -> list[bytes]:
 
 
 def telling_png(cells: list[dict]) -> bytes | None:
-    """The tagged cell's picture, else the largest picture of the notebook, else None."""
+    """The tagged cell's picture, else the first explorer's (an output with a widget view and
+    its static picture), else the largest picture of the notebook, else None."""
     tagged = [cell for cell in cells if TAG in cell.get("metadata", {}).get("tags", [])]
-    for cell in tagged:
+    explorers = [
+        cell
+        for cell in cells
+        if any(WIDGET in output.get("data", {}) for output in cell.get("outputs", []))
+    ]
+    for cell in tagged + explorers:
         pngs = stored_pngs(cell)
         if pngs:
             return pngs[0]

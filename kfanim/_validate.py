@@ -9,6 +9,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+#: A parameter this far (relative to its interval) outside [low, high] is rounding: it is moved
+#: onto the nearer end instead of raising (``u = 1 + 1e-15`` from a computed ratio is ``u = 1``).
+PARAMETER_ROUNDING = 1e-12
+
 
 def _fmt(x) -> str:
     """Format a number or small array for an error message."""
@@ -22,22 +26,48 @@ def check_finite(name: str, array: np.ndarray) -> np.ndarray:
     """Raise if ``array`` holds NaN or infinity, naming the first bad entry."""
     bad = ~np.isfinite(array)
     if bad.any():
+        if np.ndim(array) == 0:
+            raise ValueError(f"{name} must be finite; got {name} = {_fmt(array)}")
         index = tuple(int(i) for i in np.argwhere(bad)[0])
-        where = index[0] if len(index) == 1 else index
         raise ValueError(
-            f"{name} must be finite; {name}[{', '.join(map(str, np.atleast_1d(where)))}] = "
-            f"{_fmt(array[index])}"
+            f"{name} must be finite; {name}[{', '.join(map(str, index))}] = {_fmt(array[index])}"
         )
     return array
 
 
 def as_float_array(name: str, value: ArrayLike) -> np.ndarray:
-    """Convert to a float64 array, with a clear message when that is impossible."""
+    """Convert to a float64 array, with a clear message when ``value`` is not real numbers.
+
+    Refused (numpy would convert them silently): None, True/False, text (also ``"1.5"``),
+    complex numbers and ragged nested lists.
+    """
+    if isinstance(value, np.ndarray) and value.dtype == np.float64:
+        return value
     try:
-        arr = np.asarray(value, dtype=float)
+        raw = np.asarray(value)
+    except ValueError as exc:  # ragged nested lists
+        raise ValueError(
+            f"{name} must be a regular array of numbers (rows of equal length); got {value!r:.80}"
+        ) from exc
+    kind = raw.dtype.kind
+    if kind == "O":  # a list mixing numbers with None, text, True/False or complex numbers
+        kind = next((k for k in map(_element_kind, raw.flat) if k in "bcU"), "O")
+    if kind in "bc":
+        what = "True/False" if kind == "b" else "complex numbers"
+        raise ValueError(f"{name} must be real numbers, not {what}; got {value!r:.80}")
+    if kind in "USV":
+        raise ValueError(f"{name} must be numeric; got {value!r:.80}")
+    try:
+        return np.asarray(raw, dtype=float)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{name} must be numeric; got {value!r:.80}") from exc
-    return arr
+
+
+def _element_kind(item) -> str:
+    """The numpy dtype kind of one element of an object array ("U" for None and text)."""
+    if item is None or isinstance(item, str | bytes):
+        return "U"
+    return np.asarray(item).dtype.kind
 
 
 def check_times(name: str, times: ArrayLike, minimum: int = 2) -> np.ndarray:
@@ -60,8 +90,8 @@ def check_times(name: str, times: ArrayLike, minimum: int = 2) -> np.ndarray:
     return t
 
 
-def check_values(name: str, values: ArrayLike, count: int | None = None, what: str = "keys"):
-    """Key values: shape (n,) or (n, d), finite; ``count`` rows when given.
+def check_values(name: str, values: ArrayLike, count: int | None = None):
+    """Key values: shape (n,) or (n, d) with d >= 1, finite; ``count`` rows when given.
 
     Returns ``(array2d, scalar)`` where ``array2d`` has shape (n, d) and ``scalar`` says whether
     the input was one-dimensional (so results should drop the last axis).
@@ -73,28 +103,41 @@ def check_values(name: str, values: ArrayLike, count: int | None = None, what: s
     v2 = v[:, None] if scalar else v
     if count is not None and v2.shape[0] != count:
         raise ValueError(
-            f"{name} must have one row per {what[:-1] if what.endswith('s') else what} "
-            f"({count}); got {v2.shape[0]} (shape {v.shape})"
+            f"{name} must have one row per key ({count}); got {v2.shape[0]} (shape {v.shape})"
         )
+    if v2.shape[1] == 0:
+        raise ValueError(f"{name} must have at least one number per row; got shape {v.shape}")
     check_finite(name, v2)
     return v2, scalar
 
 
 def check_parameter(name: str, u: ArrayLike, low: float = 0.0, high: float = 1.0) -> np.ndarray:
-    """A curve parameter that must lie in [low, high]; scalar or 1-D."""
+    """A curve parameter that must lie in [low, high]; scalar or 1-D.
+
+    Values outside by no more than rounding (``PARAMETER_ROUNDING`` times the interval's
+    scale) are moved onto the nearer end; anything further out raises.
+    """
     arr = as_float_array(name, u)
     if arr.ndim > 1:
         raise ValueError(f"{name} must be a scalar or one-dimensional; got shape {arr.shape}")
     check_finite(name, arr)
-    outside = (arr < low) | (arr > high)
-    if outside.any():
-        bad = arr[outside].flat[0] if arr.ndim else arr.item()
-        raise ValueError(f"{name} must lie in [{low:g}, {high:g}]; got {name} = {_fmt(bad)}")
+    below, above = arr < low, arr > high
+    if below.any() or above.any():
+        slack = PARAMETER_ROUNDING * max(high - low, abs(low), abs(high))
+        outside = (arr < low - slack) | (arr > high + slack)
+        if outside.any():
+            bad = arr[outside].flat[0] if arr.ndim else arr.item()
+            raise ValueError(f"{name} must lie in [{low:g}, {high:g}]; got {name} = {_fmt(bad)}")
+        arr = np.asarray(np.clip(arr, low, high))
     return arr
 
 
 def check_choice(name: str, value, choices) -> None:
     """A value that must be one of ``choices``."""
-    if value not in choices:
+    try:
+        known = value in choices
+    except (TypeError, ValueError):  # unhashable, or an array compared entry by entry
+        known = False
+    if not known:
         options = ", ".join(repr(c) for c in choices)
         raise ValueError(f"{name} must be one of {options}; got {value!r}")

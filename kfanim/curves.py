@@ -30,7 +30,8 @@ is ``P_n``, and every derivative is zero there (an animation stands still before
 after its last key). At ``t_0`` and ``t_n`` themselves the derivative is the one-sided derivative
 from inside. ``segment(t)`` gives ``(0, 0.0)`` before the first key and ``(n - 1, 1.0)`` after the
 last. Bezier curves and B-splines have a parameter ``u`` that must lie in their domain
-(``[0, 1]``); outside it they raise ``ValueError`` naming ``u``. At an interior key a piecewise
+(``[0, 1]``); outside it they raise ``ValueError`` naming ``u``, except for rounding (within
+1e-12 of an end, like ``u = 1 + 1e-15``), which counts as the end. At an interior key a piecewise
 curve is right-continuous: a derivative that jumps there takes the value of the segment after it.
 
 Speed: every curve is converted at construction to polynomial pieces in ``s = t - t_i`` and
@@ -94,13 +95,6 @@ def _readonly(array: np.ndarray) -> np.ndarray:
     return array
 
 
-def _check_finite(name: str, array: np.ndarray) -> np.ndarray:
-    """Like ``check_finite``, with ``name = value`` for a scalar."""
-    if array.ndim == 0 and not np.isfinite(array):
-        raise ValueError(f"{name} must be finite; got {name} = {_fmt(array)}")
-    return check_finite(name, array)
-
-
 def _check_order(order) -> int:
     """A derivative order: an integer >= 0."""
     if isinstance(order, bool) or not isinstance(order, int | np.integer) or order < 0:
@@ -135,15 +129,14 @@ def _derivative_coefficients(coef: np.ndarray, order: int) -> np.ndarray:
     return coef[order:] * falling[:, None, None]
 
 
-def _horner_block(column: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
-    """out (d, L) = sum_k column[k] s^k for one segment; column has shape (K, d)."""
-    count = column.shape[0]
+def _horner(count: int, term, s: np.ndarray, out: np.ndarray) -> None:
+    """out (d, L) = sum_k term(k) s^k by Horner's rule; ``term(k)`` broadcasts to (d, L)."""
     if count == 1:
-        out[...] = column[0][:, None]
+        out[...] = term(0)
         return
-    np.multiply(column[count - 1][:, None], s, out=out)
+    np.multiply(term(count - 1), s, out=out)
     for k in range(count - 2, -1, -1):
-        out += column[k][:, None]
+        out += term(k)
         if k:
             out *= s
 
@@ -165,22 +158,14 @@ def _evaluate_pieces(breaks: np.ndarray, coef: np.ndarray, t: np.ndarray, inside
         ends = np.append(starts[1:], stop)
         block = max(1024, _BLOCK_SIZE // dim)
         for i in range(nseg):
-            column = coef[:, :, i]
+            column = coef[:, :, i, None]  # (K, d, 1)
             for a in range(int(starts[i]), int(ends[i]), block):
                 b = min(a + block, int(ends[i]))
-                _horner_block(column, t[a:b] - breaks[i], out[:, a:b])
+                _horner(count, column.__getitem__, t[a:b] - breaks[i], out[:, a:b])
         return out
     index = np.searchsorted(breaks[1:-1], t, "right")
-    if count == 1:
-        out[...] = coef[0][:, index]
-        return out
     s = t if inside else np.clip(t, breaks[0], breaks[-1])
-    s = s - breaks[index]
-    np.multiply(coef[count - 1][:, index], s, out=out)
-    for k in range(count - 2, -1, -1):
-        out += coef[k][:, index]
-        if k:
-            out *= s
+    _horner(count, lambda k: coef[k][:, index], s - breaks[index], out)
     return out
 
 
@@ -221,10 +206,10 @@ class Curve:
         if flat.size:
             low, high = flat.min(), flat.max()
             if not (np.isfinite(low) and np.isfinite(high)):
-                _check_finite(name, query)
+                check_finite(name, query)
             inside = bool(low >= start and high <= end)
-            if not inside and not self.holds_ends:
-                check_parameter(name, query if query.ndim == 0 else flat, start, end)
+            if not inside and not self.holds_ends:  # raises, or moves rounding onto the ends
+                flat, inside = check_parameter(name, flat, start, end), True
         out = self._evaluate(flat, order, inside)
         if self._scalar:
             return out[0].reshape(shape)[()]
@@ -253,10 +238,6 @@ class _Pieces(Curve):
         self._coef = np.ascontiguousarray(coef, dtype=float)
         self._cache: dict[int, np.ndarray] = {0: self._coef}
         self.domain = (float(breaks[0]), float(breaks[-1]))
-        last = self._coef[:, :, -1]
-        h = breaks[-1] - breaks[-2]
-        self._end_values = np.polyval(last[::-1], h)
-        self._start_values = self._coef[0, :, 0].copy()
 
     def _coefficients(self, order: int) -> np.ndarray:
         if order not in self._cache:
@@ -265,11 +246,11 @@ class _Pieces(Curve):
 
     def _evaluate(self, t: np.ndarray, order: int, inside: bool) -> np.ndarray:
         out = _evaluate_pieces(self._breaks, self._coefficients(order), t, inside)
-        if not inside:  # hold the end keys; derivatives vanish there
+        if not inside:  # only key-frame curves get here: hold the end keys, derivatives vanish
             start, end = self.domain
-            before, after = t < start, t > end
-            out[:, before] = self._start_values[:, None] if order == 0 else 0.0
-            out[:, after] = self._end_values[:, None] if order == 0 else 0.0
+            first, last = self._held_values
+            out[:, t < start] = first[:, None] if order == 0 else 0.0
+            out[:, t > end] = last[:, None] if order == 0 else 0.0
         return out
 
     def _values_shape(self, array2d: np.ndarray) -> np.ndarray:
@@ -287,6 +268,7 @@ class _KeyCurve(_Pieces):
         values2d, self._scalar = check_values("values", values, count=times.size)
         self.times = _readonly(times)
         self.values = self._values_shape(values2d)
+        self._held_values = (values2d[0], values2d[-1])  # before the first and after the last key
         return times, values2d
 
     def _describe(self) -> str:
@@ -314,7 +296,7 @@ class _LocalCurve(_KeyCurve):
 
         A scalar ``t`` gives ``(int, float)``; an array gives two arrays of its shape.
         """
-        query = _check_finite("t", as_float_array("t", t))
+        query = check_finite("t", as_float_array("t", t))
         times = self.times
         index = np.clip(np.searchsorted(times, query, "right") - 1, 0, times.size - 2)
         u = (np.clip(query, times[0], times[-1]) - times[index]) / (times[index + 1] - times[index])
@@ -324,7 +306,6 @@ class _LocalCurve(_KeyCurve):
 
     def _set_hermite(self, times, values2d, outgoing, incoming) -> None:
         self._set_pieces(times, _hermite_coefficients(times, values2d, outgoing, incoming))
-        self._end_values = values2d[-1].copy()
         self.outgoing_tangents = self._values_shape(outgoing)
         self.incoming_tangents = self._values_shape(incoming)
 
@@ -358,7 +339,6 @@ class Linear(_LocalCurve):
         times, values2d = self._set_keys(times, values, minimum=2)
         slopes = np.diff(values2d, axis=0) / np.diff(times)[:, None]
         self._set_pieces(times, np.stack([values2d[:-1], slopes]).transpose(0, 2, 1))
-        self._end_values = values2d[-1].copy()
         self.outgoing_tangents = self._values_shape(np.vstack([slopes, slopes[-1:]]))
         self.incoming_tangents = self._values_shape(np.vstack([slopes[:1], slopes]))
 
@@ -454,17 +434,21 @@ def kochanek_bartels_tangents(
     """
     times = check_times("times", times, minimum=2)
     values2d, scalar = check_values("values", values, count=times.size)
-    incoming, outgoing = _kb_tangents(times, values2d, tension, continuity, bias)
+    parameters = _kb_parameters(times.size, tension, continuity, bias)
+    incoming, outgoing = _kb_tangents(times, values2d, *parameters)
     if scalar:
         return incoming[:, 0], outgoing[:, 0]
     return incoming, outgoing
 
 
+def _kb_parameters(count: int, tension, continuity, bias) -> list[np.ndarray]:
+    """Tension, continuity and bias, each as one number per key (count,)."""
+    given = {"tension": tension, "continuity": continuity, "bias": bias}
+    return [_check_shape_parameter(name, value, count) for name, value in given.items()]
+
+
 def _kb_tangents(times, values, tension, continuity, bias):
-    n = times.size
-    t = _check_shape_parameter("tension", tension, n)[:, None]
-    c = _check_shape_parameter("continuity", continuity, n)[:, None]
-    b = _check_shape_parameter("bias", bias, n)[:, None]
+    t, c, b = tension[:, None], continuity[:, None], bias[:, None]
     incoming = np.empty_like(values)
     outgoing = np.empty_like(values)
     before = values[1:-1] - values[:-2]
@@ -499,11 +483,9 @@ class KochanekBartels(_LocalCurve):
         bias: ArrayLike = 0.0,
     ):
         times, values2d = self._set_keys(times, values, minimum=2)
-        incoming, outgoing = _kb_tangents(times, values2d, tension, continuity, bias)
-        n = times.size
-        self.tension = _readonly(_check_shape_parameter("tension", tension, n))
-        self.continuity = _readonly(_check_shape_parameter("continuity", continuity, n))
-        self.bias = _readonly(_check_shape_parameter("bias", bias, n))
+        parameters = _kb_parameters(times.size, tension, continuity, bias)
+        self.tension, self.continuity, self.bias = map(_readonly, parameters)
+        incoming, outgoing = _kb_tangents(times, values2d, *parameters)
         self._set_hermite(times, values2d, outgoing, incoming)
 
 
@@ -524,26 +506,21 @@ class Polynomial(_KeyCurve):
     _CHUNK = 8192
 
     def __init__(self, times: ArrayLike, values: ArrayLike):
-        if np.size(times) == 0:
-            raise ValueError("times needs at least 1 key; got 0")
         times, values2d = self._set_keys(times, values, minimum=1)
-        self._nodes = times
-        self._scale = 4.0 / (times[-1] - times[0]) if times.size > 1 else 1.0
-        diff = (times[:, None] - times[None, :]) * self._scale
+        scale = 4.0 / (times[-1] - times[0]) if times.size > 1 else 1.0
+        diff = (times[:, None] - times[None, :]) * scale
         np.fill_diagonal(diff, 1.0)
         self.weights = _readonly(1.0 / np.prod(diff, axis=1))
         self._derivative_values = {0: values2d}
         self.domain = (float(times[0]), float(times[-1]))
-        self._start_values = values2d[0]
-        self._end_values = values2d[-1]
 
     def _key_derivatives(self, order: int) -> np.ndarray:
         """Values of the order-th derivative at the keys, shape (n, d)."""
-        n = self._nodes.size
+        n = self.times.size
         if order >= n:
             return np.zeros((n, self._derivative_values[0].shape[1]))
         if order not in self._derivative_values:
-            x, w = self._nodes, self.weights
+            x, w = self.times, self.weights
             diff = x[:, None] - x[None, :]
             np.fill_diagonal(diff, 1.0)
             matrix = (w[None, :] / w[:, None]) / diff
@@ -565,7 +542,7 @@ class Polynomial(_KeyCurve):
         return out
 
     def _barycentric(self, t: np.ndarray, keys: np.ndarray) -> np.ndarray:
-        diff = t[:, None] - self._nodes[None, :]
+        diff = t[:, None] - self.times[None, :]
         exact = diff == 0.0
         diff[exact] = 1.0
         q = self.weights / diff
@@ -587,7 +564,7 @@ def bernstein(n: int, i: int, u: ArrayLike) -> np.ndarray:
     n = _check_degree_count("n", n, 0)
     if isinstance(i, bool) or not isinstance(i, int | np.integer) or not 0 <= i <= n:
         raise ValueError(f"i must be an integer with 0 <= i <= n = {n}; got i = {i!r}")
-    u = _check_finite("u", as_float_array("u", u))
+    u = check_finite("u", as_float_array("u", u))
     return math.comb(n, int(i)) * u**i * (1.0 - u) ** (n - i)
 
 
@@ -604,7 +581,7 @@ def de_casteljau(points: ArrayLike, u: ArrayLike) -> list[np.ndarray]:
     points2d, scalar = check_values("points", points)
     if points2d.shape[0] < 1:
         raise ValueError("points needs at least 1 point; got 0")
-    uu = check_parameter("u", _check_finite("u", as_float_array("u", u)))
+    uu = check_parameter("u", u)
     weights = uu[..., None, None]
     level = np.broadcast_to(points2d, (*uu.shape, *points2d.shape)).copy()
     levels = [level]
@@ -662,7 +639,6 @@ class Bezier(_Pieces):
         self._points2d = points2d
         coef = _bezier_power_coefficients(points2d)[:, :, None]
         self._set_pieces(np.array([0.0, 1.0]), coef)
-        self._end_values = points2d[-1]
 
     def derivative_points(self, order: int = 1) -> np.ndarray:
         """Control points of the ``order``-th derivative (a Bezier curve of degree n - order):
@@ -783,7 +759,6 @@ class BSpline(_Pieces):
         breaks = np.unique(knots[degree : count + 1])
         spans = np.searchsorted(knots, breaks[:-1], "right") - 1
         self._set_pieces(breaks, self._span_coefficients(breaks[:-1], spans))
-        self._end_values = self._end_point()
 
     def _span_coefficients(self, starts: np.ndarray, spans: np.ndarray) -> np.ndarray:
         """Taylor coefficients P^(r)(start) / r! of every knot span, shape (degree+1, d, nseg)."""
@@ -797,12 +772,6 @@ class BSpline(_Pieces):
                 points = np.where(gaps[:, None] > 0, degree * np.diff(points, axis=0) / safe, 0)
                 knots, degree = knots[1:-1], degree - 1
         return coef
-
-    def _end_point(self) -> np.ndarray:
-        """The value at the domain's end (from inside the last span)."""
-        end = np.array([self.domain[1]])
-        span = np.array([np.searchsorted(self.knots, end[0], "left") - 1])
-        return _de_boor(self.knots, self._points2d, self.degree, end, span)[0]
 
     def basis(self, u: ArrayLike) -> np.ndarray:
         """The basis functions ``N_{i,degree}(u)``: shape ``(len(points),)`` for a scalar u,
@@ -848,7 +817,7 @@ def hermite_basis_derivative(u: ArrayLike, order: int = 1) -> np.ndarray:
     """The ``order``-th u-derivative of ``[H0, H1, H2, H3]``, shape ``u.shape + (4,)``;
     zero beyond order 3."""
     order = _check_order(order)
-    u = _check_finite("u", as_float_array("u", u))
+    u = check_finite("u", as_float_array("u", u))
     return _power_row(u, order) @ _HERMITE_COLUMNS
 
 

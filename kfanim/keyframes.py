@@ -162,10 +162,8 @@ def _describe(x) -> str:
 def _as_array(value, where: _Where, field: str) -> np.ndarray:
     try:
         return as_float_array(field, value)
-    except ValueError:
-        raise where.error(
-            field, f"must be real numbers in a regular array; got {_describe(value)}"
-        ) from None
+    except ValueError as exc:  # "<field> must be ...; got ...": say it for this track
+        raise where.error(field, str(exc).removeprefix(f"{field} ")) from None
 
 
 def _first_nonfinite(array: np.ndarray) -> tuple[int, ...] | None:
@@ -425,7 +423,10 @@ class _Orientation:
         if self.interpolation == "euler-lerp":
             return reference, matrices
         order, kind = self.options["order"], self.options["convention"]
-        angles, _ = rotations.angles_from_matrix(matrices, order, kind, return_locked=True)
+        lerp = self.interpolation == "matrix-lerp"  # no rotation: the angles of its fit
+        angles, _ = rotations.angles_from_matrix(
+            matrices, order, kind, return_locked=True, _any_matrix=lerp
+        )
         return _nearest_equivalent(angles, reference, order), matrices
 
 
@@ -779,10 +780,8 @@ class Track:
 
 def _query(t: ArrayLike) -> tuple[np.ndarray, tuple]:
     """A flat, finite float array of times and the shape to give results."""
-    query = as_float_array("t", t)
-    flat = query.ravel()
-    check_finite("t", flat)
-    return flat, query.shape
+    query = check_finite("t", as_float_array("t", t))
+    return query.ravel(), query.shape
 
 
 def _wrap_near(angles: np.ndarray, reference: np.ndarray) -> np.ndarray:
@@ -871,6 +870,11 @@ class Animation:
             raise where.error("name", f"must be a text; got {_describe(name)}")
         self._name = name
         self._fps = _check_fps(fps, where)
+        if isinstance(tracks, str) or not isinstance(tracks, Mapping | Iterable):
+            raise where.error(
+                "tracks",
+                f"must be a dict name -> Track or a list of Tracks; got {_describe(tracks)}",
+            )
         items = (
             list(tracks.items())
             if isinstance(tracks, Mapping)

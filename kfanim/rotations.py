@@ -35,6 +35,7 @@ __all__ = [
     "GimbalLockWarning",
     "Orthonormality",
     "PROPER_EULER_ORDERS",
+    "ROTATION_TOLERANCE",
     "RigidTransform",
     "TAIT_BRYAN_ORDERS",
     "angle_rate_jacobian",
@@ -80,6 +81,8 @@ AXIS_ORDERS = TAIT_BRYAN_ORDERS + PROPER_EULER_ORDERS
 
 #: Middle angle within this many radians of the lock value counts as gimbal lock.
 GIMBAL_LOCK_TOLERANCE = 1e-9
+#: A matrix whose entries differ from those of a rotation by more than this is no rotation.
+ROTATION_TOLERANCE = 1e-6
 
 _AXIS_INDEX = {"x": 0, "y": 1, "z": 2}
 _KINDS = ("fixed", "euler")
@@ -146,14 +149,37 @@ def _as_angles(name: str, angles: ArrayLike) -> np.ndarray:
     return check_finite(name, a)
 
 
+def _paired_shape(*stacks: tuple[str, np.ndarray, int]) -> tuple[int, ...]:
+    """The common leading shape of ``(name, array, item_ndim)`` stacks that pair up item by item
+    (numpy broadcasting of everything before the last ``item_ndim`` axes)."""
+    leads = [array.shape[: array.ndim - item_ndim] for _, array, item_ndim in stacks]
+    try:
+        return np.broadcast_shapes(*leads)
+    except ValueError:
+        names = [name for name, _, _ in stacks]
+        given = ", ".join(f"{name} of shape {array.shape}" for name, array, _ in stacks)
+        raise ValueError(
+            f"{', '.join(names[:-1])} and {names[-1]} must pair up item by item; got {given}: "
+            f"their leading shapes {', '.join(map(str, leads))} must be equal (or 1, or missing)"
+        ) from None
+
+
+def _check_atol(atol) -> float:
+    if isinstance(atol, bool) or not isinstance(atol, int | float | np.integer | np.floating):
+        raise ValueError(f"atol must be a number >= 0; got atol = {atol!r}")
+    if not atol >= 0 or not np.isfinite(atol):
+        raise ValueError(f"atol must be a finite number >= 0; got atol = {atol!r}")
+    return float(atol)
+
+
 def _as_quaternions(name: str, quaternions: ArrayLike) -> np.ndarray:
     """Finite (..., 4) quaternions, none of them zero."""
     q = _as_vectors(name, quaternions, 4)
-    norms = np.sqrt(np.einsum("...i,...i->...", q, q))
-    if (norms == 0).any():
-        index = np.argwhere(np.atleast_1d(norms == 0))[0]
-        where = f"{name}[{', '.join(map(str, index))}]" if q.ndim > 1 else name
-        raise ValueError(f"{where} is the zero quaternion (0, 0, 0, 0); it has no rotation")
+    zero = np.einsum("...i,...i->...", q, q) == 0
+    if zero.any():
+        raise ValueError(
+            f"{name}{_first_index(zero)} is the zero quaternion (0, 0, 0, 0); it has no rotation"
+        )
     return q
 
 
@@ -381,6 +407,7 @@ def angles_from_matrix(
     kind: str = "fixed",
     return_locked: bool = False,
     _stacklevel: int = 2,
+    _any_matrix: bool = False,
 ):
     """Angles of ``kind`` (``"fixed"`` or ``"euler"``) in ``order`` that give the rotation ``R``.
 
@@ -396,11 +423,12 @@ def angles_from_matrix(
     then ``(angles, locked)`` is returned with ``locked`` a boolean array of the leading shape,
     and no warning (what an explorer should use).
 
-    ``R`` must be a rotation (see ``reorthonormalize`` for a matrix that is not).
+    ``R`` must be a rotation (as in ``quat_from_matrix``; see ``reorthonormalize`` for a matrix
+    that is not).
     """
     check_order(order)
     _check_kind(kind)
-    quats = quat_from_matrix(R)
+    quats = _quaternions(_as_matrices("R", R), None if _any_matrix else "R")
     lead = quats.shape[:-1]
     flat = quats.reshape(-1, 4)
     sequence = order if kind == "euler" else order[::-1]
@@ -537,6 +565,17 @@ class RigidTransform:
         return matrix
 
 
+def _not_a_rotation(name: str, matrix: np.ndarray, index: tuple = (), purpose: str = ""):
+    """The ValueError for ``matrix`` (``name[index]``), which should have been a rotation."""
+    report = orthonormality(matrix)
+    which = f"{name}{_index_text(index)} has" if index else "got"
+    return ValueError(
+        f"{name} must be a rotation (orthonormal, det +1){purpose}; {which} ||R^T R - I|| = "
+        f"{report.orthogonality_error:.3g}, det = {report.determinant:.6g} (reorthonormalize "
+        f"gives the rotation nearest to a matrix)"
+    )
+
+
 def rigid(R: ArrayLike, t: ArrayLike = (0.0, 0.0, 0.0), atol: float = 1e-6) -> RigidTransform:
     """A rigid transformation ``x -> R x + t``; ``R`` must be a rotation (within ``atol``)."""
     rotation = _as_matrices("R", R)
@@ -545,12 +584,8 @@ def rigid(R: ArrayLike, t: ArrayLike = (0.0, 0.0, 0.0), atol: float = 1e-6) -> R
     translation = _check_translation(t)
     if translation.shape != (3,):
         raise ValueError(f"t must have shape (3,); got shape {translation.shape}")
-    report = orthonormality(rotation)
-    if not report.is_rotation(atol):
-        raise ValueError(
-            f"R must be a rotation (orthonormal, det +1) for a rigid transformation; got "
-            f"||R^T R - I|| = {report.orthogonality_error:.3g}, det = {report.determinant:.6g}"
-        )
+    if not is_rotation(rotation, atol):
+        raise _not_a_rotation("R", rotation, purpose=" for a rigid transformation")
     return RigidTransform(rotation.copy(), translation.copy())
 
 
@@ -560,12 +595,14 @@ def compose_rigid(
     """``(R2, t2)`` after ``(R1, t1)``: ``R2 (R1 x + t1) + t2 = (R2 R1) x + (R2 t1 + t2)``."""
     R2, R1 = _as_matrices("R2", R2), _as_matrices("R1", R1)
     t2, t1 = _as_vectors("t2", t2, 3), _as_vectors("t1", t1, 3)
+    _paired_shape(("R2", R2, 2), ("t2", t2, 1), ("R1", R1, 2), ("t1", t1, 1))
     return R2 @ R1, (R2 @ t1[..., None])[..., 0] + t2
 
 
 def invert_rigid(R: ArrayLike, t: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """Inverse of ``x -> R x + t``: ``x -> R^T x - R^T t`` (``R`` a rotation)."""
     R, t = _as_matrices("R", R), _check_translation(t)
+    _paired_shape(("R", R, 2), ("t", t, 1))
     Rt = np.swapaxes(R, -1, -2)
     return Rt, -(Rt @ t[..., None])[..., 0]
 
@@ -583,27 +620,43 @@ def apply_rigid(
     ``out`` (N, 3), C-contiguous, of the dtype of ``points``, receives the result without
     allocating (for 10^6 mesh vertices per frame); it may be ``points`` itself. float32 points
     (as pyvista stores them) stay float32; anything else is computed in float64. The points
-    are not scanned for NaN (speed); a NaN vertex gives a NaN result. ``R`` of shape
-    (..., 3, 3) with ``t`` (..., 3) transforms ``points`` (..., N, 3) by broadcasting.
+    are not scanned for NaN (speed); a NaN vertex gives a NaN result. One point (3,) gives
+    (3,). ``R`` of shape (..., 3, 3) with ``t`` (..., 3) transforms ``points`` (..., N, 3) by
+    broadcasting.
     """
     R, t = _as_matrices("R", R), _check_translation(t)
     single = isinstance(points, np.ndarray) and points.dtype == np.float32
     points = points if single else as_float_array("points", points)
     if points.ndim < 1 or points.shape[-1] != 3:
         raise ValueError(f"points must have shape (N, 3); got shape {points.shape}")
-    if R.shape != (3, 3) or t.shape != (3,) or points.ndim != 2:
-        result = np.matmul(points, np.swapaxes(R, -1, -2)) + t[..., None, :]
-        if out is not None:
-            np.copyto(out, result)
-            return out
-        return result
+    rows = points[None] if points.ndim == 1 else points  # (..., N, 3)
+    shape = _paired_shape(("R", R, 2), ("t", t, 1), ("points", rows, 2)) + rows.shape[-2:]
+    if points.ndim == 1:
+        shape = shape[:-2] + (3,)
     if out is None:
-        out = np.empty_like(points, order="C")
-    elif out.shape != points.shape or out.dtype != points.dtype or not out.flags.c_contiguous:
+        out = np.empty(shape, dtype=points.dtype)
+    elif not (
+        isinstance(out, np.ndarray)
+        and out.shape == shape
+        and out.dtype == points.dtype
+        and out.flags.c_contiguous
+    ):
+        got = f"shape {out.shape}, dtype {out.dtype}" if isinstance(out, np.ndarray) else out
+        like = "like points" if shape == points.shape else "the shape of the result"
         raise ValueError(
-            f"out must be a C-contiguous {points.dtype} array of shape {points.shape} (like "
-            f"points); got shape {out.shape}, dtype {out.dtype}"
+            f"out must be a C-contiguous {points.dtype} array of shape {shape} ({like}); "
+            f"got {got!s:.60}"
         )
+    target = out[..., None, :] if points.ndim == 1 else out
+    if R.shape == (3, 3) and t.shape == (3,) and rows.ndim == 2:
+        _apply_one(R, t, rows, target)
+    else:
+        np.add(np.matmul(rows, np.swapaxes(R, -1, -2)), t[..., None, :], out=target)
+    return out
+
+
+def _apply_one(R: np.ndarray, t: np.ndarray, points: np.ndarray, out: np.ndarray) -> None:
+    """``out = points @ R.T + t`` for points (N, 3), in cache-sized blocks."""
     rotation_t = np.ascontiguousarray(R.T, dtype=points.dtype)
     tiled = np.tile(t, _TILE).astype(points.dtype)
     for start in range(0, points.shape[0], _CHUNK_ROWS):
@@ -613,7 +666,6 @@ def apply_rigid(
         rows = block[:whole].reshape(-1, 3 * _TILE)
         np.add(rows, tiled, out=rows)
         np.add(block[whole:], t, out=block[whole:])
-    return out
 
 
 # --------------------------------------------------------------------------------------------
@@ -636,6 +688,7 @@ class Orthonormality:
     column_angles: np.ndarray
 
     def is_rotation(self, atol: float = 1e-9) -> np.ndarray:
+        atol = _check_atol(atol)
         return (self.orthogonality_error <= atol) & (np.abs(self.determinant - 1.0) <= atol)
 
 
@@ -666,20 +719,35 @@ def matrix_lerp(R1: ArrayLike, R2: ArrayLike, u: ArrayLike) -> np.ndarray:
     broadcast). The lesson's example: ``matrix_lerp(I, P, 0.5) = (I + P) / 2``.
     """
     R1, R2 = _as_matrices("R1", R1), _as_matrices("R2", R2)
-    u = check_parameter("u", u)[..., None, None]
+    u = check_parameter("u", u)
+    _paired_shape(("R1", R1, 2), ("R2", R2, 2), ("u", u, 0))
+    u = u[..., None, None]
     return (1.0 - u) * R1 + u * R2
 
 
 _DEGENERATE = 1e-10
 
 
+def _index_text(index) -> str:
+    """``"[i, j]"`` for an index into a stack, ``""`` for a single item."""
+    return f"[{', '.join(str(int(i)) for i in index)}]" if len(index) else ""
+
+
 def _first_index(mask: np.ndarray) -> str:
-    if mask.ndim == 0:
-        return ""
-    return "[" + ", ".join(str(int(i)) for i in np.argwhere(mask)[0]) + "]"
+    """The index text of the first True entry of ``mask``."""
+    return _index_text(np.argwhere(mask)[0]) if mask.ndim else ""
 
 
-def _reorthonormalize_cross(M: np.ndarray) -> np.ndarray:
+def _nearest_rotations(M: np.ndarray, method: str, name: str = "M") -> np.ndarray:
+    """``reorthonormalize`` of checked matrices; messages name ``name``."""
+    peak = np.abs(M).max(axis=(-2, -1), keepdims=True)
+    M = M / np.where(peak > 0, peak, 1.0)  # both are scale-free: no overflow, no underflow
+    if method == "cross":
+        return _reorthonormalize_cross(M, name)
+    return _reorthonormalize_svd(M, name)
+
+
+def _reorthonormalize_cross(M: np.ndarray, name: str) -> np.ndarray:
     """The lesson's construction, with the handedness of step 2 corrected."""
     a_tilde, c_tilde = M[..., :, 0], M[..., :, 2]
     scale = np.linalg.norm(M, axis=(-2, -1))
@@ -689,7 +757,7 @@ def _reorthonormalize_cross(M: np.ndarray) -> np.ndarray:
                       (c_len <= _DEGENERATE * scale, "third column c~")):  # fmt: skip
         if bad.any():
             raise ValueError(
-                f"M{_first_index(bad)} cannot be re-orthonormalized with method 'cross': its "
+                f"{name}{_first_index(bad)} cannot be re-orthonormalized with method 'cross': its "
                 f"{what} is zero, so it gives no direction"
             )
     a = a_tilde / a_len[..., None]
@@ -698,7 +766,7 @@ def _reorthonormalize_cross(M: np.ndarray) -> np.ndarray:
     parallel = b_len <= _DEGENERATE * c_len
     if parallel.any():
         raise ValueError(
-            f"M{_first_index(parallel)} cannot be re-orthonormalized with method 'cross': its "
+            f"{name}{_first_index(parallel)} cannot be re-orthonormalized with method 'cross': its "
             f"columns a~ and c~ are parallel, so c~ x a~ = 0 gives no direction for b"
         )
     b /= b_len[..., None]
@@ -707,13 +775,13 @@ def _reorthonormalize_cross(M: np.ndarray) -> np.ndarray:
     return np.stack([a, b, c], axis=-1)
 
 
-def _reorthonormalize_svd(M: np.ndarray) -> np.ndarray:
+def _reorthonormalize_svd(M: np.ndarray, name: str) -> np.ndarray:
     U, sigma, Vt = np.linalg.svd(M)
     degenerate = sigma[..., 1] <= _DEGENERATE * np.maximum(sigma[..., 0], np.finfo(float).tiny)
     if degenerate.any():
         index = np.unravel_index(np.argmax(degenerate), degenerate.shape)
         raise ValueError(
-            f"M{_first_index(degenerate)} cannot be re-orthonormalized with method 'svd': its "
+            f"{name}{_first_index(degenerate)} cannot be re-orthonormalized with method 'svd': its "
             f"rank is below 2 (singular values {np.array2string(sigma[index], precision=4)}), so "
             f"no single nearest rotation exists"
         )
@@ -740,10 +808,7 @@ def reorthonormalize(M: ArrayLike, method: str = "cross") -> np.ndarray:
     ("cross"); rank below 2 ("svd").
     """
     check_choice("method", method, ("cross", "svd"))
-    M = _as_matrices("M", M)
-    if method == "cross":
-        return _reorthonormalize_cross(M)
-    return _reorthonormalize_svd(M)
+    return _nearest_rotations(_as_matrices("M", M), method)
 
 
 # --------------------------------------------------------------------------------------------
@@ -778,6 +843,7 @@ def quat_multiply(q1: ArrayLike, q2: ArrayLike) -> np.ndarray:
     ``(w1 w2 - v1.v2, w1 v2 + w2 v1 + v1 x v2)``; shapes broadcast.
     """
     q1, q2 = _as_vectors("q1", q1, 4), _as_vectors("q2", q2, 4)
+    _paired_shape(("q1", q1, 1), ("q2", q2, 1))
     w1, v1 = q1[..., 0], q1[..., 1:]
     w2, v2 = q2[..., 0], q2[..., 1:]
     w = w1 * w2 - np.einsum("...i,...i->...", v1, v2)
@@ -787,13 +853,16 @@ def quat_multiply(q1: ArrayLike, q2: ArrayLike) -> np.ndarray:
 
 def quat_apply(q: ArrayLike, vectors: ArrayLike) -> np.ndarray:
     """Rotate ``vectors`` (..., 3) by the quaternions ``q``: ``q v q*`` (shapes broadcast)."""
-    return (quat_to_matrix(q) @ _as_vectors("vectors", vectors, 3)[..., None])[..., 0]
+    q, vectors = _as_vectors("q", q, 4), _as_vectors("vectors", vectors, 3)
+    _paired_shape(("q", q, 1), ("vectors", vectors, 1))
+    return (quat_to_matrix(q) @ vectors[..., None])[..., 0]
 
 
 def quat_from_axis_angle(axis: ArrayLike, angle: ArrayLike) -> np.ndarray:
     """``(cos(angle/2), sin(angle/2) n)`` with ``n = axis / |axis|``; a zero axis raises."""
     axis = _as_vectors("axis", axis, 3)
     angle = _as_angles("angle", angle)
+    _paired_shape(("axis", axis, 1), ("angle", angle, 0))
     lengths = np.linalg.norm(axis, axis=-1)
     if (lengths == 0).any():
         raise ValueError(
@@ -836,24 +905,28 @@ def quat_to_matrix(q: ArrayLike) -> np.ndarray:
     flat = q.reshape(-1, 4)
     out = np.empty((flat.shape[0], 3, 3))
     for rows in _blocks(flat.shape[0]):
-        w, x, y, z = np.ascontiguousarray(flat[rows].T)
-        scale = w * w + x * x + y * y + z * z
-        np.divide(2.0, scale, out=scale)
-        xs, ys, zs = x * scale, y * scale, z * scale
-        wx, wy, wz = w * xs, w * ys, w * zs
-        xx, xy, xz = x * xs, x * ys, x * zs
-        yy, yz, zz = y * ys, y * zs, z * zs
-        o = out[rows]
-        np.subtract(1.0, np.add(yy, zz, out=o[:, 0, 0]), out=o[:, 0, 0])
-        np.subtract(xy, wz, out=o[:, 0, 1])
-        np.add(xz, wy, out=o[:, 0, 2])
-        np.add(xy, wz, out=o[:, 1, 0])
-        np.subtract(1.0, np.add(xx, zz, out=o[:, 1, 1]), out=o[:, 1, 1])
-        np.subtract(yz, wx, out=o[:, 1, 2])
-        np.subtract(xz, wy, out=o[:, 2, 0])
-        np.add(yz, wx, out=o[:, 2, 1])
-        np.subtract(1.0, np.add(xx, yy, out=o[:, 2, 2]), out=o[:, 2, 2])
+        _matrices_of_quaternions(flat[rows], out[rows])
     return out.reshape(lead + (3, 3))
+
+
+def _matrices_of_quaternions(block: np.ndarray, o: np.ndarray) -> None:
+    """Rotation matrices of non-zero quaternions ``block`` (m, 4) into ``o`` (m, 3, 3)."""
+    w, x, y, z = np.ascontiguousarray(block.T)
+    scale = w * w + x * x + y * y + z * z
+    np.divide(2.0, scale, out=scale)
+    xs, ys, zs = x * scale, y * scale, z * scale
+    wx, wy, wz = w * xs, w * ys, w * zs
+    xx, xy, xz = x * xs, x * ys, x * zs
+    yy, yz, zz = y * ys, y * zs, z * zs
+    np.subtract(1.0, np.add(yy, zz, out=o[:, 0, 0]), out=o[:, 0, 0])
+    np.subtract(xy, wz, out=o[:, 0, 1])
+    np.add(xz, wy, out=o[:, 0, 2])
+    np.add(xy, wz, out=o[:, 1, 0])
+    np.subtract(1.0, np.add(xx, zz, out=o[:, 1, 1]), out=o[:, 1, 1])
+    np.subtract(yz, wx, out=o[:, 1, 2])
+    np.subtract(xz, wy, out=o[:, 2, 0])
+    np.add(yz, wx, out=o[:, 2, 1])
+    np.subtract(1.0, np.add(xx, yy, out=o[:, 2, 2]), out=o[:, 2, 2])
 
 
 def _shepperd(block: np.ndarray, out: np.ndarray) -> None:
@@ -890,13 +963,28 @@ def quat_from_matrix(R: ArrayLike) -> np.ndarray:
     Shepperd's method: of ``4w^2 = 1 + tr``, ``4x^2 = 1 + 2 R_00 - tr``, ... the largest is
     computed from the diagonal and the other three from sums and differences of off-diagonal
     pairs divided by it; so it stays accurate near 180 degrees, where ``w`` is close to 0.
+    A matrix that is not a rotation (an entry more than ``ROTATION_TOLERANCE`` away from the
+    rotation of its quaternion: a mirror, a matrix lerp, a scaled matrix) raises ``ValueError``;
+    ``reorthonormalize`` it first.
     """
-    R = _as_matrices("R", R)
+    return _quaternions(_as_matrices("R", R), "R")
+
+
+def _quaternions(R: np.ndarray, name: str | None) -> np.ndarray:
+    """Shepperd's quaternions of (..., 3, 3); with a ``name``, refuse what is no rotation."""
     lead = R.shape[:-2]
     flat = R.reshape(-1, 9)
     out = np.empty((flat.shape[0], 4))
+    fitted = np.empty((min(flat.shape[0], _BLOCK), 3, 3)) if name else None
     for rows in _blocks(flat.shape[0]):
         _shepperd(flat[rows], out[rows])
+        if fitted is not None:
+            block = fitted[: rows.stop - rows.start]
+            _matrices_of_quaternions(out[rows], block)
+            bad = np.abs(block.reshape(-1, 9) - flat[rows]).max(axis=1) > ROTATION_TOLERANCE
+            if bad.any():
+                index = np.unravel_index(rows.start + int(np.argmax(bad)), lead)
+                raise _not_a_rotation(name, R[index], index)
     return out.reshape(lead + (4,))
 
 
@@ -906,7 +994,9 @@ def nlerp(q1: ArrayLike, q2: ArrayLike, u: ArrayLike) -> np.ndarray:
     ``q2' = -q2`` when ``q1 . q2 < 0``. Shapes broadcast like ``slerp``.
     """
     q1, q2 = _unit("q1", q1), _unit("q2", q2)
-    u = check_parameter("u", u)[..., None]
+    u = check_parameter("u", u)
+    _paired_shape(("q1", q1, 1), ("q2", q2, 1), ("u", u, 0))
+    u = u[..., None]
     dot = np.einsum("...i,...i->...", q1, q2)
     q2 = q2 * np.where(dot < 0, -1.0, 1.0)[..., None]
     q = (1.0 - u) * q1 + u * q2
@@ -928,7 +1018,7 @@ def slerp(q1: ArrayLike, q2: ArrayLike, u: ArrayLike) -> np.ndarray:
         q2 = -q2 if q1 @ q2 < 0 else q2
         omega = 2.0 * np.arctan2(np.linalg.norm(q1 - q2), np.linalg.norm(q1 + q2))
         return _slerp_two_keys(q1, q2, float(omega), u)
-    lead = np.broadcast_shapes(q1.shape[:-1], q2.shape[:-1], u.shape)
+    lead = _paired_shape(("q1", q1, 1), ("q2", q2, 1), ("u", u, 0))
     starts = np.broadcast_to(q1, lead + (4,)).reshape(-1, 4)
     ends = np.broadcast_to(q2, lead + (4,)).reshape(-1, 4)
     params = np.broadcast_to(u, lead).reshape(-1)
@@ -997,7 +1087,10 @@ def rotation_angle(R1: ArrayLike, R2: ArrayLike | None = None) -> np.ndarray:
     ``tr - 1 = 2 cos``): accurate near 0 and near pi, unlike ``arccos((tr - 1) / 2)``.
     """
     R1 = _as_matrices("R1", R1)
-    relative = R1 if R2 is None else np.swapaxes(R1, -1, -2) @ _as_matrices("R2", R2)
+    if R2 is not None:
+        R2 = _as_matrices("R2", R2)
+        _paired_shape(("R1", R1, 2), ("R2", R2, 2))
+    relative = R1 if R2 is None else np.swapaxes(R1, -1, -2) @ R2
     axis = np.stack(
         [
             relative[..., 2, 1] - relative[..., 1, 2],
@@ -1018,7 +1111,7 @@ def _path_rotations(rotations: ArrayLike, u: ArrayLike) -> tuple[np.ndarray, np.
     elif arr.ndim == 3 and arr.shape[-2:] == (3, 3):
         matrices = _as_matrices("rotations", arr)
         if not is_rotation(matrices, atol=1e-9).all():
-            matrices = reorthonormalize(matrices, method="svd")
+            matrices = _nearest_rotations(matrices, "svd", "rotations")
     else:
         raise ValueError(
             f"rotations must have shape (n, 3, 3) or (n, 4) (quaternions); got shape {arr.shape}"

@@ -6,11 +6,14 @@ shows it - never a new plotter per slider move.
 
 How the picture reaches the notebook is decided in ONE place, ``backend()``:
 
-- ``"image"``: the scene is rendered off-screen and the picture (JPEG) is put into an
-  ``ipywidgets.Image``; dragging on it turns the camera (ipyevents), the wheel zooms. Works
-  everywhere a kernel runs (JupyterLab, Voila, nbval, a remote or proxied server).
-- ``"trame"``: pyvista's trame viewer in an iframe, served from the kernel (through
-  jupyter-server-proxy on Binder/JupyterHub).
+- ``"image"`` (the default everywhere): the scene is rendered off-screen and the picture (JPEG)
+  is put into an ``ipywidgets.Image``; dragging on it turns the camera (ipyevents), the wheel
+  zooms, a double click resets. Works wherever a kernel runs (JupyterLab, Voila, nbval, a remote
+  or proxied server), with nothing but the widget comm between kernel and browser.
+- ``"trame"`` (``KFANIM_3D_BACKEND=trame``): pyvista's trame viewer in an iframe, served by a
+  trame server inside the kernel (through jupyter-server-proxy on Binder/JupyterHub). The
+  browser must reach that server, which a remote kernel without the proxy does not allow, so it
+  is opt-in (``LIVE_DEFAULT`` picks it for live front-ends when set to "trame").
 
 The environment variable ``KFANIM_3D_BACKEND`` ("image" or "trame") overrides the choice.
 
@@ -21,9 +24,11 @@ matrix drawn as arrows from the object's origin: x red, y green, z blue) and ``G
 
 from __future__ import annotations
 
+import asyncio
 import io
 import os
-from collections.abc import Sequence
+import threading
+from collections.abc import Callable, Sequence
 
 import ipywidgets as widgets
 import numpy as np
@@ -65,7 +70,6 @@ COLORS = {
 _AXIS_NAMES = "xyz"
 
 pv.vtk_verbosity("off")  # no X11 warning: every plotter here renders off-screen
-pv.global_theme.allow_empty_mesh = True
 
 
 # -- which backend ----------------------------------------------------------------------------
@@ -197,6 +201,15 @@ class Viewer:
         self._default_cameras: dict[int, object] = {}
         self._drag: tuple[float, float] | None = None
         self._events = []
+        # OpenGL lives in the thread that made the plotter. ipykernel 7 may run widget callbacks
+        # in a subshell thread (JupyterLab sends some comm messages there); rendering from it
+        # gives black or garbled pictures, so such calls are handed to this thread's event loop.
+        self._owner = threading.current_thread()
+        try:
+            self._loop: asyncio.AbstractEventLoop | None = asyncio.get_running_loop()
+        except RuntimeError:  # no running loop (a script, pytest): every call is direct
+            self._loop = None
+        self._pending: set[Callable] = set()
         if self.backend == "image":
             self._image = widgets.Image(
                 format="jpeg",
@@ -282,7 +295,7 @@ class Viewer:
     def look_at(
         self,
         position: ArrayLike = (1.7, 1.0, 1.9),
-        focus: ArrayLike = (0.0, 0.0, 0.0),
+        focus: ArrayLike = (0.0, 0.1, 0.0),
         up: ArrayLike = (0.0, 1.0, 0.0),
         zoom: float = 1.0,
         all_views: bool = True,
@@ -301,6 +314,10 @@ class Viewer:
             self._default_cameras[id(self.plotter.renderer)] = camera.copy()
         if all_views and len(views) > 1:
             self.subplot(0)
+
+    def link_views(self) -> None:
+        """One camera for every sub-view: turning one turns them all (call after ``look_at``)."""
+        self.plotter.link_views()
 
     # -- showing -----------------------------------------------------------------------
     @property
@@ -338,8 +355,30 @@ class Viewer:
         self._pixels = None
         self._stale = False
 
+    def defer(self, job: Callable[[], object], coalesce: bool = True) -> bool:
+        """Run ``job`` in the viewer's own thread if this is another one; True if handed over.
+
+        With ``coalesce`` a job already waiting is not queued twice (it reads the latest state
+        when it runs, so a burst of slider events costs one render).
+        """
+        if self._loop is None or threading.current_thread() is self._owner:
+            return False
+        if coalesce:
+            if job in self._pending:
+                return True
+            self._pending.add(job)
+
+        def run():
+            self._pending.discard(job)
+            job()
+
+        self._loop.call_soon_threadsafe(run)
+        return True
+
     def render(self) -> None:
         """Render the scene and push the new picture to the widget."""
+        if self.defer(self.render):
+            return
         if self._trame_widget is not None:  # the trame server renders and sends the picture
             self._stale = True
             self.renders += 1
@@ -398,6 +437,8 @@ class Viewer:
         self._events = [buttons, moves]
 
     def _on_mouse(self, event: dict) -> None:
+        if self.defer(lambda: self._on_mouse(event), coalesce=False):
+            return
         try:
             self.handle_mouse(event)
         except Exception:  # noqa: BLE001 - a mouse event must never raise into the notebook
@@ -413,9 +454,11 @@ class Viewer:
         elif kind in ("mouseup", "mouseleave"):
             self._drag = None
         elif kind == "dblclick":
-            camera = self._default_cameras.get(id(view))
-            if camera is not None:
-                view.camera = camera.copy()
+            saved = self._default_cameras.get(id(view))
+            if saved is not None:  # copy the numbers: a camera shared by linked views stays shared
+                camera = view.camera
+                camera.position, camera.focal_point = saved.position, saved.focal_point
+                camera.up, camera.view_angle = saved.up, saved.view_angle
                 view.reset_camera_clipping_range()
                 self.render()
         elif kind == "wheel":

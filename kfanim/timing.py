@@ -19,7 +19,7 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._validate import as_float_array, check_finite, check_parameter
+from ._validate import _fmt, as_float_array, check_finite, check_parameter
 
 __all__ = [
     "Easing",
@@ -39,7 +39,7 @@ __all__ = [
 class Easing:
     """An easing curve ``E(u)`` on [0, 1]: ``easing(u)`` and ``easing.derivative(u)``.
 
-    ``u`` must lie in [0, 1] (scalar or array); ``formula`` is the LaTeX of ``E``.
+    ``u`` must lie in [0, 1] (scalar or array of any shape); ``formula`` is the LaTeX of ``E``.
     """
 
     def __init__(self, name: str, function: Callable, derivative: Callable, formula: str):
@@ -49,16 +49,20 @@ class Easing:
         self.formula = formula
 
     def __call__(self, u: ArrayLike) -> np.ndarray:
-        u = check_parameter("u", u)
-        return self._function(u)
+        return _on_unit_interval(self._function, u)
 
     def derivative(self, u: ArrayLike) -> np.ndarray:
         """dE/du."""
-        u = check_parameter("u", u)
-        return self._derivative(u)
+        return _on_unit_interval(self._derivative, u)
 
     def __repr__(self) -> str:
         return f"Easing({self.name!r}: E(u) = {self.formula})"
+
+
+def _on_unit_interval(function: Callable, u: ArrayLike) -> np.ndarray:
+    """``function(u)`` for ``u`` in [0, 1] of any shape."""
+    u = as_float_array("u", u)
+    return function(check_parameter("u", u.ravel()).reshape(u.shape))
 
 
 _HALF_PI = math.pi / 2
@@ -107,7 +111,7 @@ EASINGS = {
 def _easing(easing: str | Easing) -> Easing:
     if isinstance(easing, Easing):
         return easing
-    if easing not in EASINGS:
+    if not isinstance(easing, str) or easing not in EASINGS:
         names = ", ".join(repr(n) for n in EASINGS)
         raise ValueError(f"easing must be one of {names}; got {easing!r}")
     return EASINGS[easing]
@@ -126,27 +130,41 @@ def retime(
     Outside [start, end] ``t`` is held at the nearer end (like a track outside its keys).
     Evaluate a track at ``retime(t, t_i, t_j)`` to ease its motion between two times.
     """
-    if not (math.isfinite(start) and math.isfinite(end) and end > start):
-        raise ValueError(f"end must be > start (both finite); got start = {start!r}, end = {end!r}")
+    start, end = _number("start", start), _number("end", end)
+    if not end > start:
+        raise ValueError(f"end must be > start; got start = {start!r}, end = {end!r}")
     t = check_finite("t", as_float_array("t", t))
     u = np.clip((t - start) / (end - start), 0.0, 1.0)
     return start + (end - start) * _easing(easing)(u)
+
+
+def _number(name: str, value) -> float:
+    """One finite real number."""
+    number = as_float_array(name, value)
+    if number.ndim:
+        raise ValueError(f"{name} must be one number; got shape {number.shape}")
+    return float(check_finite(name, number))
 
 
 # --------------------------------------------------------------------------------------------
 # arc length
 # --------------------------------------------------------------------------------------------
 def _curve_domain(curve, t0, t1) -> tuple[float, float]:
-    if t0 is None or t1 is None:
-        domain = getattr(curve, "domain", None)
-        if domain is None:
-            times = getattr(curve, "times", None)
-            domain = (times[0], times[-1]) if times is not None else (0.0, 1.0)
-        t0 = domain[0] if t0 is None else t0
-        t1 = domain[1] if t1 is None else t1
+    domain = getattr(curve, "domain", None)
+    if domain is None:
+        times = getattr(curve, "times", None)
+        domain = (times[0], times[-1]) if times is not None else (0.0, 1.0)
+    t0 = domain[0] if t0 is None else _number("t0", t0)
+    t1 = domain[1] if t1 is None else _number("t1", t1)
     t0, t1 = float(t0), float(t1)
-    if not (math.isfinite(t0) and math.isfinite(t1) and t1 > t0):
-        raise ValueError(f"t1 must be > t0 (both finite); got t0 = {t0!r}, t1 = {t1!r}")
+    if not t1 > t0:
+        raise ValueError(f"t1 must be > t0; got t0 = {t0!r}, t1 = {t1!r}")
+    low, high = domain
+    if not getattr(curve, "holds_ends", True) and (t0 < low or t1 > high):
+        raise ValueError(
+            f"t0 and t1 must lie in the curve's domain [{_fmt(low)}, {_fmt(high)}]; got "
+            f"t0 = {t0!r}, t1 = {t1!r}"
+        )
     return t0, t1
 
 
@@ -203,6 +221,11 @@ class ArcLength:
         samples: int = 2048,
         refine: int = 2,
     ):
+        if not callable(curve):
+            raise ValueError(
+                f"curve must be a curve, called as curve(t) (a kfanim.curves curve or a vector "
+                f"Track); got {curve!r:.60}"
+            )
         if isinstance(samples, bool) or not isinstance(samples, int | np.integer) or samples < 2:
             raise ValueError(f"samples must be an integer >= 2; got samples = {samples!r}")
         if isinstance(refine, bool) or not isinstance(refine, int | np.integer) or refine < 0:
@@ -244,12 +267,9 @@ class ArcLength:
         speeds = self.speed(nodes.ravel()).reshape(nodes.shape)
         return half * (_GAUSS_WEIGHTS @ speeds)
 
-    def _times_checked(self, t: ArrayLike) -> np.ndarray:
-        return check_parameter("t", t, self.t0, self.t1)
-
     def length_at(self, t: ArrayLike) -> np.ndarray:
         """``s(t)`` for t in [t0, t1]: the table, plus the piece from the table time below t."""
-        t = self._times_checked(t)
+        t = check_parameter("t", t, self.t0, self.t1)
         flat = np.atleast_1d(t)
         index = np.clip(np.searchsorted(self.times, flat, "right") - 1, 0, self.times.size - 2)
         start = self.times[index]
@@ -290,6 +310,8 @@ class ArcLength:
         along the path: evaluating ``curve`` there moves it at constant speed."""
         if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 2:
             raise ValueError(f"n must be an integer >= 2; got n = {n!r}")
+        if self.length == 0.0:  # the curve stands still: every time is as good
+            return np.linspace(self.t0, self.t1, int(n))
         times = self.time_at(np.linspace(0.0, self.length, int(n)))
         times[0], times[-1] = self.t0, self.t1
         return times

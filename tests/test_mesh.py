@@ -109,7 +109,7 @@ def test_transformed_takes_any_matrix_and_per_axis_scale(tetrahedron):
         ({"rotation": np.full((3, 3), np.inf)}, r"rotation must be finite"),
         ({"translation": (1.0, 2.0)}, r"translation must have shape \(3,\)"),
         ({"scale": (1.0, 2.0)}, r"scale must be a number or a 3-vector"),
-        ({"out": np.empty((4, 3), dtype=np.float32)}, r"out must be a C-contiguous float64 array of shape"),
+        ({"out": np.empty((4, 3), dtype=np.float32)}, r"out must be a C-contiguous float64 array"),
     ],
 )
 def test_transformed_refuses_bad_arguments(tetrahedron, arguments, message):

@@ -137,8 +137,9 @@ def test_mouse_drag_turns_the_camera_wheel_zooms_and_double_click_resets(mesh):
     v.handle_mouse({"type": "mousemove", "relativeX": 90, "relativeY": 60, "buttons": 1})
     v.handle_mouse({"type": "mouseup", "relativeX": 90, "relativeY": 60})
     moved = np.array(v.plotter.camera.position)
+    focus = np.array(v.plotter.camera.focal_point)
     assert not np.allclose(moved, start)
-    assert np.linalg.norm(moved) == pytest.approx(np.linalg.norm(start), rel=1e-6)  # an orbit
+    assert np.linalg.norm(moved - focus) == pytest.approx(np.linalg.norm(start - focus), rel=1e-6)
     v.handle_mouse({"type": "mousemove", "relativeX": 10, "relativeY": 10, "buttons": 1})
     assert np.allclose(v.plotter.camera.position, moved)  # no drag without a button press
     angle = v.plotter.camera.view_angle
@@ -232,3 +233,20 @@ def test_the_scene_benchmark_runs_in_quick_mode():
     rows = bench_scene.run(quick=True)
     assert len(rows) == 7 and all(isinstance(row, Latency) for row in rows)
     assert all(row.target_ms == 50.0 and row.median_ms > 0 for row in rows)
+
+
+def test_linked_views_turn_together_and_reset_together(mesh):
+    v = scene.Viewer(size=(2 * SIZE[0], SIZE[1]), shape=(1, 2), backend_name="image")
+    for index in range(2):
+        v.subplot(index)
+        v.add_mesh(mesh)
+    v.look_at()
+    v.link_views()
+    start = np.array(v.plotter.renderers[0].camera.position)
+    v.handle_mouse({"type": "mousedown", "relativeX": 250, "relativeY": 50})
+    v.handle_mouse({"type": "mousemove", "relativeX": 290, "relativeY": 50, "buttons": 1})
+    left, right = (np.array(r.camera.position) for r in v.plotter.renderers)
+    assert np.allclose(left, right) and not np.allclose(left, start)
+    v.handle_mouse({"type": "dblclick", "relativeX": 5, "relativeY": 5})
+    assert all(np.allclose(r.camera.position, start) for r in v.plotter.renderers)
+    v.close()

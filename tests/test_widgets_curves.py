@@ -12,6 +12,8 @@ import base64
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from matplotlib.backend_bases import MouseEvent
 from numpy.testing import assert_allclose
 from scipy.interpolate import (
@@ -311,6 +313,28 @@ def test_hermite_press_far_from_any_handle_does_nothing():
     drag(explorer, ax, (0.5, -0.45), (0.9, 1.0))
     for old, new in zip(before, (explorer.times, explorer.values, explorer.tangents), strict=True):
         assert_allclose(old, new)
+
+
+HERMITE = {}
+
+
+@settings(max_examples=25)
+@given(
+    key=st.integers(0, 3),
+    value=st.floats(-1.0, 2.5),
+    tangent=st.floats(-4.0, 4.0),
+    scale=st.floats(0.0, 3.0),
+)
+def test_hermite_any_slider_state_plots_the_oracle_curve(key, value, tangent, scale):
+    explorer = HERMITE.setdefault("explorer", widgets.hermite_explorer())
+    explorer.controls["key"].value = key
+    explorer.controls["value"].value = value
+    explorer.controls["tangent"].value = tangent
+    explorer.controls["scale"].value = scale
+    assert explorer.last_error is None
+    assert explorer.values[key] == pytest.approx(value)
+    assert explorer.tangents[key] == pytest.approx(tangent)
+    assert_hermite_plot_matches(explorer)
 
 
 def test_hermite_u_slider_only_blits():

@@ -98,6 +98,11 @@ def _dropdown(description, options, value, width="220px"):
     )
 
 
+def _row(children) -> widgets.HBox:
+    """Controls side by side, wrapping onto the next line in a narrow notebook."""
+    return widgets.HBox(children, layout=widgets.Layout(flex_flow="row wrap"))
+
+
 def _one_dimensional(name: str, curve) -> None:
     if np.ndim(curve.values) != 1:
         raise ValueError(
@@ -113,7 +118,7 @@ def _planar(name: str, points: ArrayLike) -> np.ndarray:
     return array
 
 
-def _span_range(steps: np.ndarray, low: float, high: float, room: float = 0.5):
+def _span_range(low: float, high: float, room: float = 0.5):
     """Slider bounds around [low, high] with ``room`` of its span on both sides."""
     span = max(high - low, 1.0)
     low, high = low - room * span, high + room * span
@@ -322,7 +327,7 @@ class LinearExplorer(_FigureExplorer):
             moving = self._build()
         slider = _float_slider("time t", self.t, self.times[0], self.times[-1], 0.01)
         self._control("t", slider, self._on_time)
-        self._finish(moving, [widgets.HBox([slider, self.readout])])
+        self._finish(moving, [_row([slider, self.readout])])
 
     def _build(self) -> list:
         fig, times = self.figure, self.times
@@ -580,7 +585,7 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
 
     def _build_controls(self) -> list:
         n = self.times.size
-        low, high, step = _span_range(self.values, self.values.min(), self.values.max())
+        low, high, step = _span_range(self.values.min(), self.values.max())
         steep = float(np.max(np.abs(np.diff(self.values) / np.diff(self.times))))
         limit = float(np.ceil(3.0 * max(1.0, steep, np.abs(self.tangents).max())))
         key = _dropdown("key", [(f"key {i}", i) for i in range(n)], self.key)
@@ -597,7 +602,7 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
         self._control("u", u, self._on_u)
         left = widgets.VBox([key, value, tangent, scale])
         right = widgets.VBox([segment, u])
-        return [widgets.HBox([left, right, self.matrix])]
+        return [_row([left, right, self.matrix])]
 
     # -- state changes ----------------------------------------------------------------------
     def _apply(self, times=None, values=None, tangents=None, scale=None) -> None:
@@ -792,15 +797,16 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
         row = np.array([u**3, u**2, u, 1.0])
         column = np.array([p0, d0, p1, d1])
         product = float(row @ matrix @ column)
-        cell = "style='padding:1px 5px;text-align:right'"
+        cell = "style='padding:0 5px;text-align:right;line-height:1.25;border:none'"
 
         def table(rows):
             body = "".join(
                 "<tr>" + "".join(f"<td {cell}>{entry}</td>" for entry in r) + "</tr>" for r in rows
             )
             return (
-                "<table style='display:inline-table;border-left:1px solid #444;"
-                f"border-right:1px solid #444;margin:0 3px'>{body}</table>"
+                "<table style='display:inline-table;border-collapse:collapse;border-spacing:0;"
+                "border-left:1px solid #444;border-right:1px solid #444;margin:0 3px'>"
+                f"{body}</table>"
             )
 
         names = ["P<sub>0</sub>", "hP'<sub>0</sub>", "P<sub>1</sub>", "hP'<sub>1</sub>"]
@@ -984,9 +990,9 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
             "<i style='color:#666'>drag the keys with the mouse (time and value)</i>"
         )
         return [
-            widgets.HBox(
+            _row(
                 [
-                    widgets.VBox([widgets.HBox([key, uniform]), time, hint]),
+                    widgets.VBox([_row([key, uniform]), time, hint]),
                     widgets.VBox([tension, continuity, bias]),
                 ]
             ),
@@ -1177,7 +1183,7 @@ class PolynomialExplorer(_FigureExplorer):
         )
         self._control("count", count_slider, self._on_change)
         self._control("spacing", spacing_buttons, self._on_change)
-        self._finish(moving, [widgets.HBox([count_slider, spacing_buttons, self.readout])])
+        self._finish(moving, [_row([count_slider, spacing_buttons, self.readout])])
 
     def key_times(self, count: int | None = None, spacing: str | None = None) -> np.ndarray:
         """Equally spaced keys, or Chebyshev points ``(a+b)/2 - (b-a)/2 cos(k pi/(n-1))``.
@@ -1313,7 +1319,7 @@ class BezierExplorer(_MouseDrag, _FigureExplorer):
         slider = _float_slider("u", self.u, 0.0, 1.0, 0.01)
         self._control("u", slider, self._on_u)
         self._connect_mouse()
-        self._finish(moving, [widgets.HBox([slider, self.readout])])
+        self._finish(moving, [_row([slider, self.readout])])
 
     def _build(self) -> list:
         fig = self.figure
@@ -1600,7 +1606,7 @@ class BSplineExplorer(_MouseDrag, _FigureExplorer):
         self._control("degree", degree, self._on_change)
         self._control("mode", mode, self._on_change)
         self._control("knot", knot, self._on_change)
-        return [widgets.HBox([widgets.VBox([degree, mode, knot]), self.readout])]
+        return [_row([widgets.VBox([degree, mode, knot]), self.readout])]
 
     # -- state ------------------------------------------------------------------------------
     @guarded
@@ -1870,7 +1876,7 @@ class LocalGlobalExplorer(_FigureExplorer):
         self.controls["reset"] = reset
         self._control("key", key, self._on_key)
         self._control("value", value, self._on_value)
-        return [widgets.HBox([key, value, reset]), self.readout]
+        return [_row([key, value, reset]), self.readout]
 
     @guarded
     def _on_key(self, change) -> None:
@@ -2180,7 +2186,7 @@ class AvarsExplorer(_FigureExplorer):
         self._control("t", time, self._on_time)
         self._control("play", play, self._on_play)
         self._control("interpolation", method, self._on_interpolation)
-        return [widgets.HBox([play, time, method]), self.readout]
+        return [_row([play, time, method]), self.readout]
 
     # -- callbacks --------------------------------------------------------------------------
     @guarded

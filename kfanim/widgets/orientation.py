@@ -224,7 +224,9 @@ class SceneExplorer(Explorer):
 
     @guarded
     def update(self) -> None:
-        """Recompute what the controls say and render."""
+        """Recompute what the controls say and render (in the thread that owns the scene)."""
+        if self.viewer.defer(self.update):
+            return
         self._update()
         self.viewer.render()
         self.updates += 1
@@ -387,6 +389,7 @@ class MatrixLerpExplorer(SceneExplorer):
             self._add_mesh(panel)
             self.axes[panel] = v.add_object_axes(length=0.7)
         v.look_at(position=(1.6, 1.1, 2.0))
+        v.link_views()
         self.readout = widgets.HTML()
         self._build_figure()
         controls = widgets.VBox([self.controls["keys"], self.controls["u"]])
@@ -432,6 +435,12 @@ class MatrixLerpExplorer(SceneExplorer):
 
     @guarded
     def _on_keys(self, change) -> None:
+        if self.viewer.defer(self._keys_changed):
+            return
+        self._keys_changed()
+
+    @guarded
+    def _keys_changed(self) -> None:
         self._set_keys()
         self.update()
 
@@ -653,6 +662,7 @@ class FixedEulerExplorer(SceneExplorer):
             self._add_mesh(name)
             self.axes[name] = v.add_object_axes(length=0.7)
         v.look_at(position=(2.2, 1.4, 2.6))
+        v.link_views()
         self.readout = widgets.HTML()
         controls = widgets.HBox([self.controls["order"]] + [self.controls[f"angle{k}"]
                                                             for k in range(3)])  # fmt: skip
@@ -854,6 +864,7 @@ class _KeysExplorer(SceneExplorer):
         self._marker_template = np.array(self.markers[first].points) - self.nose
         self._small_template = np.array(self.markers[f"{first}:start"].points) - self.nose
         v.look_at(position=(1.5, 1.0, 1.8))
+        v.link_views()
 
     @property
     def keys(self) -> tuple[np.ndarray, np.ndarray]:
@@ -865,6 +876,12 @@ class _KeysExplorer(SceneExplorer):
 
     @guarded
     def _on_keys(self, change) -> None:
+        if self.viewer.defer(self._keys_changed):
+            return
+        self._keys_changed()
+
+    @guarded
+    def _keys_changed(self) -> None:
         self._set_keys()
         self.update()
 

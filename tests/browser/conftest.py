@@ -14,7 +14,8 @@ Fixtures
 
 Helpers
 -------
-``open_notebook(page, server, path)``, ``run_all_cells(page)``, ``errors_on_page(page)``,
+``open_notebook(page, server, path)``, ``run_all_cells(page)``, ``errors_on_page(page)`` (error
+outputs, stderr tracebacks, ``.kfanim-error`` messages, broken widgets, a kernel that died),
 ``wait_until_stable(locator)``, ``wait_until_changed(locator, before)``,
 ``screenshot_changes(before, after)``, and
 ``kernel_eval(page, code)`` (ask the notebook's kernel, e.g. where an explorer draws a key).

@@ -86,6 +86,7 @@ def test_hermite_explorer_follows_slider_and_mouse(page, jupyterlab, shots):
     assert screenshot_changes(first, after_slider) > 0.002
 
     # 2. Drag key 2 upwards by 40 pixels with the mouse.
+    canvas.scroll_into_view_if_needed()
     box = canvas.bounding_box()
     fx, fy = moved["keys"][2]
     x, y = box["x"] + fx * box["width"], box["y"] + fy * box["height"]

@@ -94,6 +94,7 @@ def test_pitch_slider_turns_the_3d_view(page, jupyterlab, shots):
     explorer.scroll_into_view_if_needed()
     view = explorer.locator("img.widget-image").first
     view.wait_for()
+    view.scroll_into_view_if_needed()
     slider = explorer.locator(".widget-slider", has_text=re.compile("pitch", re.IGNORECASE))
     handle = slider.first.locator(".noUi-handle")
     before = wait_until_stable(view)
