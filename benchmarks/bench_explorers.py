@@ -66,13 +66,10 @@ def _cases():
     ]
 
 
-def _drag_case(steps: int) -> Latency:
+def _drag_case(explorer, steps: int) -> Latency:
     """Mouse drag of a Hermite key: one motion event -> finished redraw."""
     from matplotlib.backend_bases import MouseEvent
 
-    from kfanim import widgets
-
-    explorer = _live(widgets.hermite_explorer())
     ax = explorer.axes["curve"]
     canvas = explorer.figure.canvas
 
@@ -93,10 +90,15 @@ def _drag_case(steps: int) -> Latency:
 
 def run(quick: bool = False) -> list:
     """One Latency row per explorer control (median and 95th percentile, ms)."""
+    from kfanim import widgets
+
     steps = 4 if quick else 60
     rows = []
+    made = {}  # one explorer per factory: its controls are measured one after the other
     for name, factory, control, values in _cases():
-        explorer = _live(factory())
+        if factory not in made:
+            made[factory] = _live(factory())
+        explorer = made[factory]
         widget = explorer.controls[control]
 
         def step(i, widget=widget, values=values):
@@ -105,7 +107,7 @@ def run(quick: bool = False) -> list:
         rows.append(latency(name, step, n=steps, target_ms=TARGET_MS, warmup=1 if quick else 3))
         if explorer.last_error is not None:  # a benchmark that hit a bad state is no benchmark
             raise RuntimeError(f"{name}: the explorer showed an error: {explorer.last_error}")
-    rows.append(_drag_case(steps))
+    rows.append(_drag_case(made[widgets.hermite_explorer], steps))
     return rows
 
 

@@ -199,9 +199,11 @@ def _fast_canvas_class():
     return _FAST_CANVAS
 
 
-def _static_figure(figsize: tuple[float, float], dpi: float = 100) -> Figure:
+def _static_figure(
+    figsize: tuple[float, float], dpi: float = 100, constrained: bool = True
+) -> Figure:
     """A plain Agg figure for the notebooks' static pictures (no widget)."""
-    fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
+    fig = Figure(figsize=figsize, dpi=dpi, layout="constrained" if constrained else None)
     FigureCanvasAgg(fig)
     return fig
 
@@ -763,7 +765,8 @@ def continuity_figure(times: ArrayLike, values: ArrayLike) -> Figure:
     spline = curves.BSpline(np.column_stack([times, values]), degree=3)
     knots = np.unique(np.asarray(spline.knots, dtype=float))
     with lesson_style():
-        fig = _static_figure((8.0, 4.6))
+        fig = _static_figure((8.0, 4.6), constrained=False)  # many axes: fixed margins, faster
+        fig.subplots_adjust(left=0.08, right=0.99, top=0.94, bottom=0.1, wspace=0.22, hspace=0.12)
         axes = fig.subplots(3, 3, sharex="col")
         names = ("position", "velocity", "acceleration")
         for col, (title, curve, keys) in enumerate(methods):

@@ -70,6 +70,7 @@ COLORS = {
 _AXIS_NAMES = "xyz"
 
 pv.vtk_verbosity("off")  # no X11 warning: every plotter here renders off-screen
+pv.global_theme.allow_empty_mesh = True  # scenes add meshes that get their points later
 
 
 # -- which backend ----------------------------------------------------------------------------
@@ -170,6 +171,10 @@ class Viewer:
     multi_samples : int
         Anti-aliasing samples per pixel. 0 (off) by default: with software rendering (Mesa)
         4 samples cost about four times the render time of the whole scene.
+
+    Threads: OpenGL belongs to the thread that made the viewer. ``render()`` called from another
+    thread (ipykernel 7 runs some widget callbacks in a subshell thread) is handed to this
+    thread's event loop; ``defer(job)`` does the same for any job that touches the scene.
     """
 
     def __init__(

@@ -99,7 +99,7 @@ def test_save_then_load_is_exact_and_the_text_is_stable(tmp_path):
 
 
 def test_the_documented_example_is_what_save_animation_writes(tmp_path):
-    document = Path(__file__).parents[1] / "docs" / "animation-format.md"
+    document = Path(__file__).parents[1] / "README.md"  # the format is documented there
     text = document.read_text(encoding="utf-8")
     example = text.split("```json\n", 1)[1].split("```", 1)[0]
     animation = loads_animation(example, "hop.json")

@@ -250,3 +250,35 @@ def test_linked_views_turn_together_and_reset_together(mesh):
     v.handle_mouse({"type": "dblclick", "relativeX": 5, "relativeY": 5})
     assert all(np.allclose(r.camera.position, start) for r in v.plotter.renderers)
     v.close()
+
+
+def test_renders_asked_for_in_another_thread_run_in_the_viewers_own(mesh):
+    """ipykernel 7 may call widget callbacks in a subshell thread; OpenGL must stay in one."""
+    import asyncio
+    import threading
+
+    async def main():
+        v = scene.Viewer(size=SIZE, backend_name="image")
+        v.add_mesh(mesh)
+        v.look_at()
+        seen = []
+        render_window = v._render_window
+
+        def spy():
+            seen.append(threading.current_thread())
+            render_window()
+
+        v._render_window = spy
+        others = [threading.Thread(target=v.render) for _ in range(5)]
+        for thread in others:
+            thread.start()
+        for thread in others:
+            thread.join()
+        assert seen == []  # nothing rendered in the other threads
+        await asyncio.sleep(0.05)
+        assert seen == [threading.current_thread()]  # one render for the burst, in this thread
+        v.render()  # the owner's own calls are direct
+        assert len(seen) == 2
+        v.close()
+
+    asyncio.run(main())

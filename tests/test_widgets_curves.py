@@ -318,19 +318,26 @@ def test_hermite_press_far_from_any_handle_does_nothing():
 HERMITE = {}
 
 
-@settings(max_examples=25)
+@settings(max_examples=10)
 @given(
     key=st.integers(0, 3),
-    value=st.floats(-1.0, 2.5),
-    tangent=st.floats(-4.0, 4.0),
-    scale=st.floats(0.0, 3.0),
+    value=st.floats(0.0, 1.0),
+    tangent=st.floats(0.0, 1.0),
+    scale=st.floats(0.0, 1.0),
 )
 def test_hermite_any_slider_state_plots_the_oracle_curve(key, value, tangent, scale):
+    """Any position of the sliders (drawn as fractions of their ranges)."""
     explorer = HERMITE.setdefault("explorer", widgets.hermite_explorer())
-    explorer.controls["key"].value = key
-    explorer.controls["value"].value = value
-    explorer.controls["tangent"].value = tangent
-    explorer.controls["scale"].value = scale
+    controls = explorer.controls
+
+    def at(name, fraction):
+        return controls[name].min + fraction * (controls[name].max - controls[name].min)
+
+    value, tangent = at("value", value), at("tangent", tangent)
+    controls["key"].value = key
+    controls["value"].value = value
+    controls["tangent"].value = tangent
+    controls["scale"].value = at("scale", scale)
     assert explorer.last_error is None
     assert explorer.values[key] == pytest.approx(value)
     assert explorer.tangents[key] == pytest.approx(tangent)

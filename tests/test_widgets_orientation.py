@@ -358,3 +358,23 @@ def test_callbacks_never_raise_into_the_notebook(gimbal, monkeypatch):
     gimbal.controls["angle0"].value = 12.0
     assert "angles must be finite" in gimbal.last_error
     assert "kfanim-error" in gimbal.status.value
+
+
+def test_a_slider_moved_from_another_thread_updates_in_the_scenes_thread():
+    import asyncio
+    import threading
+
+    async def main():
+        explorer = ow.gimbal_explorer(size=SMALL)
+        updates = explorer.updates
+        mover = threading.Thread(target=setattr, args=(explorer.controls["angle1"], "value", 60.0))
+        mover.start()
+        mover.join()
+        assert explorer.updates == updates  # handed over, not run in the other thread
+        await asyncio.sleep(0.05)
+        assert explorer.updates == updates + 1 and explorer.last_error is None
+        expected = Rotation.from_euler("YXZ", [30.0, 60.0, 0.0], degrees=True).as_matrix()
+        expect_pose(explorer, "mesh", expected)
+        explorer.viewer.close()
+
+    asyncio.run(main())

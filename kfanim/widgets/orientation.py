@@ -295,7 +295,7 @@ class RigidTransformExplorer(SceneExplorer):
         self._add_mesh("first", color=scene.COLORS["ghost"], opacity=0.3)
         self._add_mesh("mesh")
         self.axes = v.add_object_axes(length=0.6)
-        v.look_at(position=(2.0, 1.4, 2.4))
+        v.look_at(position=(2.2, 1.5, 2.65), focus=(0.0, 0.15, 0.0))
         self._finish(widgets.VBox(groups), [self.readout])
         self.update()
 
