@@ -367,7 +367,7 @@ class MatrixLerpExplorer(SceneExplorer):
         end: ArrayLike | None = None,
         u: float = 0.5,
         mesh: Mesh | None = None,
-        size: tuple[int, int] = (840, 300),
+        size: tuple[int, int] = (780, 280),
     ) -> None:
         super().__init__(mesh, size, shape=(1, 3), multi_samples=0)
         self.presets = _lerp_presets()
@@ -643,7 +643,7 @@ class FixedEulerExplorer(SceneExplorer):
         angles: ArrayLike = LESSON_ANGLES,
         order: str = "xyz",
         mesh: Mesh | None = None,
-        size: tuple[int, int] = (720, 340),
+        size: tuple[int, int] = (640, 310),
     ) -> None:
         super().__init__(mesh, size, shape=(1, 2))
         rotations.check_order(order)
@@ -916,7 +916,7 @@ class EulerInterpolationExplorer(_KeysExplorer):
     METHODS = (("Euler-angle lerp", "euler-lerp"), ("slerp", "slerp"))
 
     def __init__(self, start=None, end=None, order="yxz", u=0.5, mesh=None,
-                 size=(680, 320)) -> None:  # fmt: skip
+                 size=(640, 300)) -> None:  # fmt: skip
         super().__init__(start, end, order, u, mesh, size, _euler_presets())
         self.readout = widgets.HTML()
         controls = widgets.VBox([self.controls["keys"], self.controls["u"], self.readout])
@@ -981,7 +981,7 @@ class InterpolationComparisonExplorer(_KeysExplorer):
     COLORS = ("#7f7f7f", "#d62728", "#2ca02c", "#1f77b4")
 
     def __init__(self, start=None, end=None, order="yxz", u=0.5, mesh=None,
-                 size=(960, 270)) -> None:  # fmt: skip
+                 size=(880, 250)) -> None:  # fmt: skip
         super().__init__(start, end, order, u, mesh, size, _comparison_presets())
         with plot.lesson_style():
             self.figure = plot.new_figure(figsize=(7.0, 2.3), dpi=80)
