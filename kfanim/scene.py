@@ -144,12 +144,19 @@ def _smooth_normals(poly: pv.PolyData, feature_angle: float = 50.0):
     return normals
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b of two 3-vectors (np.cross costs ~15 us of overhead per call)."""
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
+
+
 def _perpendicular_frame(direction: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Two unit vectors perpendicular to the unit ``direction`` and to each other."""
     helper = np.eye(3)[int(np.argmin(np.abs(direction)))]
-    side = np.cross(direction, helper)
-    side /= np.linalg.norm(side)
-    return side, np.cross(direction, side)
+    side = _cross(direction, helper)
+    side /= np.sqrt(side @ side)
+    return side, _cross(direction, side)
 
 
 # -- the viewer -------------------------------------------------------------------------------

@@ -252,3 +252,56 @@ def test_basis_arguments():
         hermite_basis([0.0, np.nan])
     with raises("order must be an integer >= 0; got order = -1"):
         hermite_basis_derivative(0.5, -1)
+
+
+# --- what a student might type instead of real numbers ----------------------------------------
+NOT_REAL_NUMBERS = [
+    (None, "must be numeric; got None"),
+    ("1.5", "must be numeric; got '1.5'"),
+    (["0", "1", "2"], "must be numeric; got ['0', '1', '2']"),
+    ([0.0, None, 2.0], "must be numeric; got [0.0, None, 2.0]"),
+    ([True, False, True], "must be real numbers, not True/False; got [True, False, True]"),
+    (np.array([0, 1j, 2]), "must be real numbers, not complex numbers; got array([0.+0.j, 0.+1.j"),
+    ([[0.0, 1.0], [2.0]], "must be a regular array of numbers (rows of equal length)"),
+]
+
+
+@pytest.mark.parametrize(("value", "problem"), NOT_REAL_NUMBERS)
+def test_values_times_and_t_must_be_real_numbers(value, problem):
+    """numpy would turn all of these into floats (or drop the imaginary part) without a word."""
+    times, values = [0.0, 1.0, 2.0], [0.0, 1.0, 0.0]
+    with raises(f"values {problem}"):
+        CatmullRom(times, value)
+    with raises(f"times {problem}"):
+        Linear(value, values)
+    with raises(f"t {problem}"):
+        Linear(times, values)(value)
+    with raises(f"u {problem}"):
+        Bezier(values)(value)
+    with raises(f"tension {problem}"):
+        KochanekBartels(times, values, tension=value)
+
+
+def test_values_need_at_least_one_number_per_key():
+    with raises("values must have at least one number per row; got shape (3, 0)"):
+        Linear([0.0, 1.0, 2.0], np.zeros((3, 0)))
+    with raises("points must have at least one number per row; got shape (4, 0)"):
+        BSpline(np.zeros((4, 0)), degree=2)
+
+
+@pytest.mark.parametrize(
+    "curve",
+    [Bezier([[0.0, 0.0], [1.0, 2.0], [3.0, 3.0], [4.0, 0.0]]),
+     Bezier(np.arange(24.0).reshape(12, 2) ** 0.5),  # de Casteljau evaluation
+     BSpline([[0.0, 0.0], [1.0, 2.0], [3.0, 3.0], [4.0, 0.0]], degree=2)],
+    ids=["Bezier", "Bezier-casteljau", "BSpline"],
+)  # fmt: skip
+def test_rounding_just_past_the_ends_of_u_counts_as_the_end(curve):
+    """u = 1 + 1e-15 comes from arithmetic like (t - t0) / (t1 - t0): it is u = 1, not an error."""
+    for end, past in ((1.0, 1.0 + 1e-15), (0.0, -1e-17)):
+        np.testing.assert_array_equal(curve(past), curve(end))
+        np.testing.assert_array_equal(curve.derivative([0.5, past]), curve.derivative([0.5, end]))
+    levels = de_casteljau([0.0, 1.0, 3.0], 1.0 + 1e-15)
+    np.testing.assert_array_equal(levels[-1], [3.0])
+    with raises("u must lie in [0, 1]; got u = 1.000001"):
+        curve(1.000001)

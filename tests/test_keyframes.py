@@ -174,9 +174,11 @@ def test_track_arrays_are_read_only():
         track.times[0] = 5.0
     with pytest.raises(ValueError, match="read-only"):
         track.values[0, 0] = 5.0
-    options = track.with_interpolation("kochanek-bartels").options
-    options["tension"] = 99.0  # a copy
-    assert track.with_interpolation("kochanek-bartels").options["tension"] == 0.0
+    kb = track.with_interpolation("kochanek-bartels")
+    kb.options["tension"] = 99.0  # changes a copy, not the track
+    assert kb.options["tension"] == 0.0
+    kb.options.clear()
+    assert kb.options == {"tension": 0.0, "continuity": 0.0, "bias": 0.0}
     with pytest.raises(AttributeError):
         track.name = "y"
 
@@ -347,6 +349,59 @@ def test_orientation_tracks_need_three_angles_and_known_options():
         "order": "xyz",
         "convention": "fixed",
     }
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"values": [True, False, True]}, r"values must be real numbers, not True/False"),
+        ({"values": np.array([0, 1j, 2])}, r"values must be real numbers, not complex numbers"),
+        ({"values": ["0", "1", "2"]}, r"values must be numeric; got \['0', '1', '2'\]"),
+        ({"values": [[0, 1], [1], [2, 2]]}, r"values must be a regular array of numbers"),
+        ({"times": [False, True], "values": [0, 1]}, r"times must be real numbers, not True/False"),
+        ({"times": np.array([0, 1j, 2])}, r"times must be real numbers, not complex numbers"),
+        ({"times": None}, r"times must be numeric; got None"),
+    ],
+)
+def test_tracks_refuse_what_numpy_would_quietly_turn_into_numbers(kwargs, message):
+    parts = {"name": "x", "times": [0.0, 1.0, 2.0], "values": [0.0, 1.0, 2.0]}
+    parts.update(kwargs)
+    with pytest.raises(KeyframeError, match=r"^track 'x': " + message):
+        Track(**parts)
+
+
+def test_track_queries_and_edits_refuse_what_is_not_a_number():
+    track = Track("x", TIMES, VALUES)
+    with pytest.raises(ValueError, match=r"^t must be numeric; got None$"):
+        track(None)
+    with pytest.raises(ValueError, match=r"^t must be finite; got t = nan$"):
+        track(np.nan)
+    with pytest.raises(ValueError, match=r"^t must be numeric; got '1.5'$"):
+        Animation([track]).pose("1.5")
+    with pytest.raises(KeyframeError, match=r"^track 'x': time must be numeric; got '1.5'$"):
+        track.with_key("1.5", [1.0, 2.0, 3.0])
+    with pytest.raises(KeyframeError, match=r"time must be real numbers, not True/False"):
+        track.with_key(True, [1.0, 2.0, 3.0])
+    with pytest.raises(KeyframeError, match=r"^track 'x': value must be numeric; got \['a'"):
+        track.with_key(0.5, ["a", "b", "c"])
+
+
+@pytest.mark.parametrize("tracks", [None, "position", 7])
+def test_animation_tracks_must_be_a_dict_or_a_list(tracks):
+    with pytest.raises(
+        KeyframeError, match=r"^animation: tracks must be a dict name -> Track or a list of Tracks"
+    ):
+        Animation(tracks)
+
+
+def test_matrix_lerp_track_has_angles_where_its_matrix_is_singular():
+    """Half way between two keys 180 degrees apart the lerped matrix is singular: the angles
+    (of the quaternion fitted to it) are still defined, and the keys' angles at the keys."""
+    track = Track("orientation", [0.0, 1.0], [[0.0, 0.0, 0.0], [0.0, 0.0, np.pi]], "matrix-lerp")
+    np.testing.assert_allclose(np.linalg.det(track.matrices(0.5)), 0.0, atol=1e-15)
+    angles = track(np.linspace(0.0, 1.0, 11))
+    assert np.isfinite(angles).all()
+    np.testing.assert_allclose(angles[[0, -1]], [[0.0, 0.0, 0.0], [0.0, 0.0, np.pi]], atol=1e-12)
 
 
 def test_keyframe_error_is_a_value_error_with_source_and_field():

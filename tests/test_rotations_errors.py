@@ -261,3 +261,104 @@ def test_exact_half_turns_and_opposite_keys_never_raise():
     np.testing.assert_allclose(np.linalg.norm(path, axis=1), 1.0)
     np.testing.assert_allclose(kf.slerp(q1, -q1, [0.0, 0.5, 1.0]), np.tile(q1, (3, 1)))
     kf.nlerp(q1, q2, 0.5)
+
+
+# stacks that do not pair up, matrices that are no rotations, odd arguments --------------------
+
+QS3, QS2 = np.tile(Q, (3, 1)), np.tile(Q, (2, 1))
+RS3, RS2 = np.tile(EYE, (3, 1, 1)), np.tile(EYE, (2, 1, 1))
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda: kf.slerp(QS3, QS2, 0.5), r"q1, q2 and u must pair up item by item; got q1 of shape \(3, 4\), q2 of shape \(2, 4\), u of shape \(\): their leading shapes \(3,\), \(2,\), \(\) must be equal"),  # noqa: E501
+        (lambda: kf.slerp(QS3, QS3, [0.1, 0.2]), r"q1, q2 and u must pair up .* u of shape \(2,\)"),
+        (lambda: kf.nlerp(QS3, QS3, [0.1, 0.2]), r"q1, q2 and u must pair up"),
+        (lambda: kf.matrix_lerp(RS3, EYE, [0.1, 0.2]), r"R1, R2 and u must pair up"),
+        (lambda: kf.quat_multiply(QS2, QS3), r"q1 and q2 must pair up"),
+        (lambda: kf.quat_apply(QS2, np.ones((3, 3))), r"q and vectors must pair up item by item; got q of shape \(2, 4\)"),  # noqa: E501
+        (lambda: kf.quat_from_axis_angle(np.ones((2, 3)), [1.0, 2.0, 3.0]), r"axis and angle must pair up"),  # noqa: E501
+        (lambda: kf.rotation_angle(RS2, RS3), r"R1 and R2 must pair up"),
+        (lambda: kf.compose_rigid(RS2, np.zeros((2, 3)), RS3, np.zeros((3, 3))), r"R2, t2, R1 and t1 must pair up"),  # noqa: E501
+        (lambda: kf.invert_rigid(RS2, np.zeros((3, 3))), r"R and t must pair up"),
+        (lambda: kf.apply_rigid(RS2, np.zeros((3, 3)), np.ones((5, 3))), r"R, t and points must pair up"),  # noqa: E501
+    ],
+)  # fmt: skip
+def test_stacks_that_do_not_pair_up_are_named(call, message):
+    """Not numpy's 'operands could not be broadcast together': the arguments and their shapes."""
+    with pytest.raises(ValueError, match=message):
+        call()
+
+
+@pytest.mark.parametrize(
+    ("M", "got"),
+    [
+        (np.diag([1.0, 1.0, -1.0]), r"got \|\|R\^T R - I\|\| = 0, det = -1"),  # a mirror
+        (2.0 * EYE, r"got \|\|R\^T R - I\|\| = 5.2, det = 8"),
+        (np.zeros((3, 3)), r"got \|\|R\^T R - I\|\| = 1.73, det = 0 "),
+        (kf.matrix_lerp(EYE, kf.rot_z(2.0), 0.5), r"got .* det = 0.29"),  # the shrunken lerp
+        (np.stack([EYE, EYE, np.diag([-1.0, 1.0, 1.0])]), r"R\[2\] has \|\|R\^T R - I\|\| = 0, det = -1"),  # noqa: E501
+    ],
+)  # fmt: skip
+def test_matrices_that_are_no_rotations_have_no_quaternion_and_no_angles(M, got):
+    """Before, these gave a quaternion and angles of some other matrix, without a word."""
+    message = r"^R must be a rotation \(orthonormal, det \+1\); " + got
+    for call in (
+        kf.quat_from_matrix,
+        kf.angles_from_matrix,
+        kf.fixed_angles_from_matrix,
+        kf.euler_angles_from_matrix,
+        kf.rotation_vector,
+    ):
+        with pytest.raises(ValueError, match=message):
+            call(M)
+    R = kf.fixed_angles([0.1, 0.2, 0.3])
+    kf.angles_from_matrix(R + 1e-9)  # rounding is fine
+    np.testing.assert_allclose(kf.quat_to_matrix(kf.quat_from_matrix(R.astype(np.float32))), R,
+                               atol=1e-6)  # fmt: skip
+
+
+def test_apply_rigid_to_one_point_and_checked_out():
+    R, t = kf.rot_z(0.5), np.array([1.0, 2.0, 3.0])
+    one = kf.apply_rigid(R, t, [1.0, 0.0, 0.0])
+    assert one.shape == (3,)
+    np.testing.assert_allclose(one, R @ [1.0, 0.0, 0.0] + t, atol=1e-15)
+    np.testing.assert_allclose(kf.apply_rigid(RS2, np.zeros(3), [1.0, 0.0, 0.0]), [[1, 0, 0]] * 2)
+    out = np.empty((2, 4, 3))
+    assert kf.apply_rigid(RS2, np.zeros((2, 3)), np.ones((4, 3)), out=out) is out
+    with pytest.raises(ValueError, match=r"out must be a C-contiguous float64 array of shape "
+                       r"\(2, 4, 3\) \(the shape of the result\); got shape \(4, 3\)"):  # fmt: skip
+        kf.apply_rigid(RS2, np.zeros((2, 3)), np.ones((4, 3)), out=np.empty((4, 3)))
+    with pytest.raises(ValueError, match=r"out must be a C-contiguous float64 .*; got \[\[0, 0"):
+        kf.apply_rigid(EYE, [0, 0, 0], np.ones((2, 3)), out=[[0, 0, 0], [0, 0, 0]])
+
+
+@pytest.mark.parametrize("atol", [None, "0.1", -1.0, np.nan, True])
+def test_tolerances_must_be_numbers(atol):
+    with pytest.raises(ValueError, match=rf"atol must be a (finite )?number >= 0; got atol = "):
+        kf.rigid(EYE, atol=atol)
+    with pytest.raises(ValueError, match=r"atol must be"):
+        kf.is_rotation(EYE, atol=atol)
+
+
+@pytest.mark.parametrize("method", ["cross", "svd"])
+@pytest.mark.parametrize("scale", [1e-200, 1e200])
+def test_reorthonormalize_does_not_depend_on_the_scale(method, scale):
+    M = kf.matrix_lerp(EYE, kf.rot_x(1.0), 0.3)
+    np.testing.assert_allclose(
+        kf.reorthonormalize(scale * M, method), kf.reorthonormalize(M, method), atol=1e-15
+    )
+
+
+def test_messages_name_what_the_caller_passed():
+    with pytest.raises(ValueError, match=r"^theta must be finite; got theta = nan$"):
+        kf.rot_z(np.nan)
+    with pytest.raises(ValueError, match=r"^u must be numeric; got None$"):
+        kf.slerp(Q, Q, None)
+    with pytest.raises(ValueError, match=r"^angles must be real numbers, not True/False"):
+        kf.fixed_angles([True, False, True])
+    with pytest.raises(ValueError, match=r"^axis must be one of 'x', 'y', 'z'; got array"):
+        kf.axis_rotation(np.array(["x", "y"]), 0.1)
+    with pytest.raises(ValueError, match=r"^rotations\[0\] cannot be re-orthonormalized"):
+        kf.angular_speed(np.zeros((3, 3, 3)), [0.0, 1.0, 2.0])

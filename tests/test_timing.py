@@ -192,12 +192,21 @@ def test_length_at_and_time_at_are_inverse():
 
 
 @given(st.lists(st.floats(-5, 5), min_size=4, max_size=4), st.integers(2, 40))
-def test_constant_speed_times_start_and_end_at_the_domain(coords, n):
+def test_constant_speed_times_cut_the_path_into_equal_lengths(coords, n):
+    """Each step between successive times covers length / (n - 1) of the path, measured by
+    scipy's adaptive quadrature of the speed (the oracle)."""
     points = np.array([[0.0, 0.0], [1.0, coords[0]], [coords[1], coords[2]], [3.0, coords[3]]])
-    arc = ArcLength(kf.Bezier(points), samples=256)
+    curve = kf.Bezier(points)
+    arc = ArcLength(curve, samples=256)
     times = arc.constant_speed_times(n)
     assert times[0] == 0.0 and times[-1] == 1.0
     assert np.all(np.diff(times) >= 0)
+
+    def speed(u):
+        return np.linalg.norm(curve.derivative(u))
+
+    steps = [integrate.quad(speed, a, b, epsabs=1e-12)[0] for a, b in itertools.pairwise(times)]
+    np.testing.assert_allclose(steps, arc.length / (n - 1), rtol=0, atol=1e-7 * arc.length)
 
 
 def test_arc_length_argument_errors():
@@ -212,3 +221,39 @@ def test_arc_length_argument_errors():
     with pytest.raises(ValueError, match=r"n must be an integer >= 2"):
         arc.constant_speed_times(1)
     assert "length 1" in repr(arc)
+
+
+def test_timing_arguments_that_are_not_numbers_or_curves():
+    with pytest.raises(ValueError, match=r"easing must be one of 'linear', .*; got \['linear'\]"):
+        ease(0.5, ["linear"])
+    with pytest.raises(ValueError, match=r"^start must be numeric; got '0'$"):
+        retime(0.5, "0", 1.0)
+    with pytest.raises(ValueError, match=r"^end must be numeric; got None$"):
+        retime(0.5, 0.0, None)
+    with pytest.raises(ValueError, match=r"^start must be one number; got shape \(1,\)$"):
+        retime(0.5, np.array([0.0]), 1.0)
+    with pytest.raises(ValueError, match=r"^curve must be a curve, called as curve\(t\)"):
+        ArcLength([1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match=r"^t0 must be numeric; got '0'$"):
+        ArcLength(kf.Linear([0.0, 1.0], [0.0, 1.0]), "0", 1.0)
+    with pytest.raises(
+        ValueError,
+        match=r"^t0 and t1 must lie in the curve's domain \[0.0, 1.0\]; got t0 = 0.0, t1 = 2.0$",
+    ):
+        ArcLength(kf.Bezier([[0.0, 0.0], [1.0, 1.0]]), 0.0, 2.0)
+
+
+def test_easings_take_any_shape_and_rounding_at_the_ends():
+    grid = np.array([[0.0, 0.25], [0.5, 1.0]])
+    np.testing.assert_allclose(ease_in_out(grid), 3 * grid**2 - 2 * grid**3, atol=1e-15)
+    assert ease_in_out.derivative(grid).shape == (2, 2)
+    assert ease_in(1.0 + 1e-15) == 1.0 and ease_out(-1e-17) == 0.0
+    t = np.array([[0.0, 1.5], [2.0, 9.0]])
+    np.testing.assert_allclose(retime(t, 1.0, 3.0), [[1.0, 1.0 + 2 * ease_in_out(0.25)],
+                                                     [2.0, 3.0]])  # fmt: skip
+
+
+def test_a_curve_that_stands_still_has_evenly_spaced_constant_speed_times():
+    arc = ArcLength(kf.Linear([0.0, 2.0], [[1.0, 1.0], [1.0, 1.0]]))
+    assert arc.length == 0.0
+    np.testing.assert_array_equal(arc.constant_speed_times(5), np.linspace(0.0, 2.0, 5))

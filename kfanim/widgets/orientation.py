@@ -658,7 +658,7 @@ class FixedEulerExplorer(SceneExplorer):
         for index, name in enumerate(("fixed", "euler")):
             v.subplot(index)
             self.titles[name] = v.add_title(name)
-            scene.WorldAxes(v, length=1.0)
+            scene.WorldAxes(v, length=0.85)
             self._add_mesh(name)
             self.axes[name] = v.add_object_axes(length=0.7)
         v.look_at(position=(2.2, 1.4, 2.6))
