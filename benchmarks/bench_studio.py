@@ -8,11 +8,16 @@ the notebook 10 key press (transform the original vertices, update the render mo
 The figure canvas is told that a front-end is connected (ipympl's "initialized" message), as in
 a browser: without one, ipympl also re-encodes the whole figure as a PNG on every blit for the
 notebook file, work a live page never asks for.
+
+The last row sends the slider change from another thread (as ipykernel 7's subshell does) and
+waits until the studio's own thread, running its event loop, has rendered the new picture.
 """
 
 from __future__ import annotations
 
+import asyncio
 import os
+import threading
 
 from ._harness import Latency, latency
 
@@ -23,6 +28,43 @@ def _connected(figure) -> None:
     canvas = figure.canvas
     if hasattr(canvas, "_handle_message"):
         canvas._handle_message(canvas, {"type": "initialized"}, [])
+
+
+def _from_another_thread(n: int) -> Latency:
+    """A slider change on another thread -> the deferred render in the studio's thread."""
+    from kfanim.studio import Studio
+
+    loop = asyncio.new_event_loop()
+
+    async def make() -> Studio:  # made inside the loop: its viewer defers to this loop
+        return Studio()
+
+    studio = loop.run_until_complete(make())
+    try:
+        _connected(studio.figure)
+        last = studio.frame.max
+
+        async def rendered(before: int) -> None:
+            while studio.viewer.renders == before:
+                await asyncio.sleep(0)
+
+        def scrub(i: int) -> None:
+            before = studio.viewer.renders
+            frame = (7 * i + 2) % (last + 1)
+            sender = threading.Thread(target=setattr, args=(studio.frame, "value", frame))
+            sender.start()
+            sender.join()
+            loop.run_until_complete(asyncio.wait_for(rendered(before), timeout=5.0))
+
+        return latency(
+            "studio: slider on another thread -> render in the scene's thread",
+            scrub,
+            n=n,
+            target_ms=TARGET_MS,
+        )
+    finally:
+        studio.viewer.close()
+        loop.close()
 
 
 def run(quick: bool = False) -> list[Latency]:
@@ -69,6 +111,7 @@ def run(quick: bool = False) -> list[Latency]:
                 n=n,
                 target_ms=TARGET_MS,
             ),
+            _from_another_thread(n),
         ]
     finally:
         studio.viewer.close()

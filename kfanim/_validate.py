@@ -70,6 +70,20 @@ def _element_kind(item) -> str:
     return np.asarray(item).dtype.kind
 
 
+def check_integer(name: str, value, minimum: int) -> int:
+    """A whole number (int or numpy integer, not True/False) of at least ``minimum``."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}; got {name} = {value!r}")
+    return int(value)
+
+
+def readonly(array: ArrayLike) -> np.ndarray:
+    """A read-only float64 copy (the arrays a curve or track keeps)."""
+    array = np.array(array, dtype=float)
+    array.flags.writeable = False
+    return array
+
+
 def check_times(name: str, times: ArrayLike, minimum: int = 2) -> np.ndarray:
     """Key times: 1-D, finite, strictly increasing, at least ``minimum`` of them."""
     t = as_float_array(name, times)

@@ -54,9 +54,11 @@ from ._validate import (
     as_float_array,
     check_choice,
     check_finite,
+    check_integer,
     check_parameter,
     check_times,
     check_values,
+    readonly,
 )
 
 __all__ = [
@@ -89,25 +91,6 @@ _BLOCK_SIZE = 1 << 15
 # --------------------------------------------------------------------------------------------
 # small private helpers
 # --------------------------------------------------------------------------------------------
-def _readonly(array: np.ndarray) -> np.ndarray:
-    array = np.array(array, dtype=float)
-    array.setflags(write=False)
-    return array
-
-
-def _check_order(order) -> int:
-    """A derivative order: an integer >= 0."""
-    if isinstance(order, bool) or not isinstance(order, int | np.integer) or order < 0:
-        raise ValueError(f"order must be an integer >= 0; got order = {order!r}")
-    return int(order)
-
-
-def _check_degree_count(name: str, value, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}; got {name} = {value!r}")
-    return int(value)
-
-
 def _check_same_shape(name: str, array: np.ndarray, other: str, shape: tuple) -> None:
     if array.shape != shape:
         raise ValueError(
@@ -196,7 +179,7 @@ class Curve:
 
     def evaluate(self, t: ArrayLike, order: int = 0) -> np.ndarray:
         """Value (``order=0``) or ``order``-th derivative at ``t``."""
-        order = _check_order(order)
+        order = check_integer("order", order, 0)
         name = self.parameter
         query = as_float_array(name, t)
         shape = query.shape
@@ -254,7 +237,7 @@ class _Pieces(Curve):
         return out
 
     def _values_shape(self, array2d: np.ndarray) -> np.ndarray:
-        return _readonly(array2d[:, 0] if self._scalar else array2d)
+        return readonly(array2d[:, 0] if self._scalar else array2d)
 
 
 class _KeyCurve(_Pieces):
@@ -266,7 +249,7 @@ class _KeyCurve(_Pieces):
     def _set_keys(self, times: ArrayLike, values: ArrayLike, minimum: int):
         times = check_times("times", times, minimum=minimum)
         values2d, self._scalar = check_values("values", values, count=times.size)
-        self.times = _readonly(times)
+        self.times = readonly(times)
         self.values = self._values_shape(values2d)
         self._held_values = (values2d[0], values2d[-1])  # before the first and after the last key
         return times, values2d
@@ -484,7 +467,7 @@ class KochanekBartels(_LocalCurve):
     ):
         times, values2d = self._set_keys(times, values, minimum=2)
         parameters = _kb_parameters(times.size, tension, continuity, bias)
-        self.tension, self.continuity, self.bias = map(_readonly, parameters)
+        self.tension, self.continuity, self.bias = map(readonly, parameters)
         incoming, outgoing = _kb_tangents(times, values2d, *parameters)
         self._set_hermite(times, values2d, outgoing, incoming)
 
@@ -510,7 +493,7 @@ class Polynomial(_KeyCurve):
         scale = 4.0 / (times[-1] - times[0]) if times.size > 1 else 1.0
         diff = (times[:, None] - times[None, :]) * scale
         np.fill_diagonal(diff, 1.0)
-        self.weights = _readonly(1.0 / np.prod(diff, axis=1))
+        self.weights = readonly(1.0 / np.prod(diff, axis=1))
         self._derivative_values = {0: values2d}
         self.domain = (float(times[0]), float(times[-1]))
 
@@ -561,7 +544,7 @@ def bernstein(n: int, i: int, u: ArrayLike) -> np.ndarray:
 
     Vectorized over ``u`` (any real u; the basis is used on [0, 1]).
     """
-    n = _check_degree_count("n", n, 0)
+    n = check_integer("n", n, 0)
     if isinstance(i, bool) or not isinstance(i, int | np.integer) or not 0 <= i <= n:
         raise ValueError(f"i must be an integer with 0 <= i <= n = {n}; got i = {i!r}")
     u = check_finite("u", as_float_array("u", u))
@@ -643,7 +626,7 @@ class Bezier(_Pieces):
     def derivative_points(self, order: int = 1) -> np.ndarray:
         """Control points of the ``order``-th derivative (a Bezier curve of degree n - order):
         ``n (n-1) ... (n-order+1) Delta^order P_i``. Beyond the degree: one zero point."""
-        order = _check_order(order)
+        order = check_integer("order", order, 0)
         pts = self._derivative_points2d(order)
         return pts[:, 0] if self._scalar else pts
 
@@ -743,7 +726,7 @@ class BSpline(_Pieces):
         count = points2d.shape[0]
         if count < 2:
             raise ValueError(f"points needs at least 2 points; got {count}")
-        degree = _check_degree_count("degree", degree, 1)
+        degree = check_integer("degree", degree, 1)
         if degree >= count:
             raise ValueError(
                 f"degree must be < len(points) = {count} (at most {count - 1}); "
@@ -753,7 +736,7 @@ class BSpline(_Pieces):
         knots = _check_knots(knots, count, degree)
         self.points = self._values_shape(points2d)
         self.degree = degree
-        self.knots = _readonly(knots)
+        self.knots = readonly(knots)
         self._points2d = points2d
         self._basis_curve: BSpline | None = None
         breaks = np.unique(knots[degree : count + 1])
@@ -816,7 +799,7 @@ def hermite_basis(u: ArrayLike) -> np.ndarray:
 def hermite_basis_derivative(u: ArrayLike, order: int = 1) -> np.ndarray:
     """The ``order``-th u-derivative of ``[H0, H1, H2, H3]``, shape ``u.shape + (4,)``;
     zero beyond order 3."""
-    order = _check_order(order)
+    order = check_integer("order", order, 0)
     u = check_finite("u", as_float_array("u", u))
     return _power_row(u, order) @ _HERMITE_COLUMNS
 

@@ -46,7 +46,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import curves, rotations
-from ._validate import as_float_array, check_finite
+from ._validate import as_float_array, check_finite, readonly
 
 __all__ = [
     "KeyframeError",
@@ -341,12 +341,6 @@ def _check_options(options, interpolation: str, kind: str, values: np.ndarray, w
     return result
 
 
-def _readonly(array: np.ndarray) -> np.ndarray:
-    array = np.array(array, dtype=float)
-    array.flags.writeable = False
-    return array
-
-
 # --------------------------------------------------------------------------------------------
 # evaluation of the two kinds of track
 # --------------------------------------------------------------------------------------------
@@ -475,8 +469,8 @@ class Track:
         self._name = _check_name(name, where)
         self._kind = _check_kind(kind, self._name, where)
         self._interpolation = _check_interpolation(interpolation, self._kind, where)
-        self._times = _readonly(_check_key_times(times, where))
-        self._values = _readonly(_check_key_values(values, self._times.size, self._kind, where))
+        self._times = readonly(_check_key_times(times, where))
+        self._values = readonly(_check_key_values(values, self._times.size, self._kind, where))
         self._options = _check_options(
             options, self._interpolation, self._kind, self._values, where
         )
@@ -595,17 +589,13 @@ class Track:
     def _values_at(self, t: np.ndarray) -> np.ndarray:
         """(m, d) for a flat, finite t (m,)."""
         if self._kind == "orientation":
-            return self._angles_at(t)[0]
+            return self._orientation.angles(t)[0]
         if self._curve is None:
             return np.broadcast_to(self._values[0], (t.size, self.dimension)).copy()
         if self._interpolation in ("bezier", "bspline"):
             u = np.clip((t - self.start) / (self.end - self.start), 0.0, 1.0)
             return self._curve(u)
         return self._curve(t)
-
-    def _angles_at(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Angles (m, 3) and matrices (m, 3, 3) of an orientation track at a flat t (m,)."""
-        return self._orientation.angles(t)
 
     def _require_orientation(self, what: str) -> None:
         if self._kind != "orientation":
@@ -974,7 +964,7 @@ class Animation:
             if track is None:
                 continue
             if name == "orientation" and angles:
-                values[name], matrices = track._angles_at(t)
+                values[name], matrices = track._orientation.angles(t)
             elif name == "orientation":
                 matrices = track._orientation.matrices(t)
             else:

@@ -12,9 +12,7 @@ Used by the studio's "Render" button and by the command line ``kfanim render OUT
 
 from __future__ import annotations
 
-import functools
 import os
-import threading
 from collections.abc import Callable
 from pathlib import Path
 
@@ -27,8 +25,9 @@ __all__ = [
     "motion_points",
     "motion_bounds",
     "camera_for",
+    "frame_motion",
+    "follow_camera",
     "render_animation",
-    "render_on_any_thread",
 ]
 
 #: File suffixes the renderer writes, and what each holds.
@@ -102,35 +101,26 @@ def camera_for(
     return focus + distance * towards, focus
 
 
-_GL_LOCK = threading.RLock()
+def frame_motion(viewer, animation, mesh, times, aspect: float | None = None, **look) -> None:
+    """Point ``viewer``'s camera at the whole motion: the posed mesh at every one of ``times``.
 
-
-def render_on_any_thread(viewer):
-    """Make ``viewer.render()`` work from whichever thread a widget callback runs on.
-
-    JupyterLab 4.6 sends widget messages to a kernel *subshell*, a thread of its own, while
-    cells run on the main thread. An OpenGL (EGL) context is current on one thread at a time:
-    rendering on another thread draws garbage. So each render holds a lock, renders, reads the
-    pixels and encodes them, then releases the context for the next thread to take. Returns
-    the viewer (its ``render`` wrapped; idempotent).
+    ``camera_for(motion_points(...))`` along ``VIEW_DIRECTION``, y up; ``aspect`` defaults to
+    the viewer's width / height; ``look`` goes to ``viewer.look_at`` (e.g. ``all_views``).
     """
-    if getattr(viewer, "_renders_on_any_thread", False):
-        return viewer
-    original = viewer.render
+    width, height = viewer.size
+    extent = motion_points(animation, mesh, times)
+    position, focus = camera_for(extent, aspect=width / height if aspect is None else aspect)
+    viewer.look_at(position=position, focus=focus, up=(0.0, 1.0, 0.0), **look)
 
-    @functools.wraps(original)
-    def render() -> None:
-        with _GL_LOCK:
-            try:
-                original()
-            finally:
-                viewer.plotter.render_window.ReleaseCurrent()
 
-    viewer.render = render
-    viewer._renders_on_any_thread = True
-    with _GL_LOCK:
-        viewer.plotter.render_window.ReleaseCurrent()
-    return viewer
+def follow_camera(camera, position, radius: float, distance: float = 4.6) -> None:
+    """A close-up: ``camera`` at ``position + distance * radius * d`` (d: unit VIEW_DIRECTION),
+    looking at ``position``, y up."""
+    position = np.asarray(position, dtype=float)
+    offset = np.asarray(VIEW_DIRECTION) / np.linalg.norm(VIEW_DIRECTION)
+    camera.focal_point = tuple(position)
+    camera.position = tuple(position + distance * float(radius) * offset)
+    camera.up = (0.0, 1.0, 0.0)
 
 
 def _check_fps(fps) -> float:
@@ -192,9 +182,7 @@ def _scene(animation, mesh, size, times):
     caption = viewer.plotter.add_text(
         "", position=(6, 4), font_size=max(6, size[1] // 40), color="#333333"
     )
-    extent = motion_points(animation, mesh, np.concatenate([times, dense]))
-    position, focus = camera_for(extent, aspect=size[0] / size[1])
-    viewer.look_at(position=position, focus=focus, up=(0.0, 1.0, 0.0))
+    frame_motion(viewer, animation, mesh, np.concatenate([times, dense]))
     return viewer, body, caption
 
 

@@ -531,10 +531,6 @@ def gimbal_lock_measure(angles: ArrayLike, order: str = "xyz", kind: str = "fixe
 # rigid transformations
 
 
-def _check_translation(t: ArrayLike) -> np.ndarray:
-    return _as_vectors("t", t, 3)
-
-
 @dataclass(frozen=True)
 class RigidTransform:
     """``x -> rotation @ x + translation``; ``second @ first`` applies ``first``, then ``second``.
@@ -581,7 +577,7 @@ def rigid(R: ArrayLike, t: ArrayLike = (0.0, 0.0, 0.0), atol: float = 1e-6) -> R
     rotation = _as_matrices("R", R)
     if rotation.shape != (3, 3):
         raise ValueError(f"R must have shape (3, 3); got shape {rotation.shape}")
-    translation = _check_translation(t)
+    translation = _as_vectors("t", t, 3)
     if translation.shape != (3,):
         raise ValueError(f"t must have shape (3,); got shape {translation.shape}")
     if not is_rotation(rotation, atol):
@@ -601,7 +597,7 @@ def compose_rigid(
 
 def invert_rigid(R: ArrayLike, t: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """Inverse of ``x -> R x + t``: ``x -> R^T x - R^T t`` (``R`` a rotation)."""
-    R, t = _as_matrices("R", R), _check_translation(t)
+    R, t = _as_matrices("R", R), _as_vectors("t", t, 3)
     _paired_shape(("R", R, 2), ("t", t, 1))
     Rt = np.swapaxes(R, -1, -2)
     return Rt, -(Rt @ t[..., None])[..., 0]
@@ -624,7 +620,7 @@ def apply_rigid(
     (3,). ``R`` of shape (..., 3, 3) with ``t`` (..., 3) transforms ``points`` (..., N, 3) by
     broadcasting.
     """
-    R, t = _as_matrices("R", R), _check_translation(t)
+    R, t = _as_matrices("R", R), _as_vectors("t", t, 3)
     single = isinstance(points, np.ndarray) and points.dtype == np.float32
     points = points if single else as_float_array("points", points)
     if points.ndim < 1 or points.shape[-1] != 3:

@@ -39,14 +39,9 @@ from .keyframes import (
     loads_animation,
 )
 from .mesh import Mesh, default_mesh, load_mesh
-from .render import (
-    VIEW_DIRECTION,
-    camera_for,
-    motion_points,
-    render_animation,
-    render_on_any_thread,
-)
+from .render import follow_camera, frame_motion, render_animation
 from .widgets._base import Explorer, guarded
+from .widgets.application import FramePlayer, in_scene_thread
 
 __all__ = [
     "Studio",
@@ -141,7 +136,7 @@ def _row_value(track, values: np.ndarray):
 
 
 # -- the app -------------------------------------------------------------------------------
-class Studio(Explorer):
+class Studio(FramePlayer, Explorer):
     """The Keyframe Studio (see the module docstring). Display it as a cell's last expression.
 
     Attributes a script or a test may use: ``animation`` (the current, immutable Animation),
@@ -365,7 +360,7 @@ class Studio(Explorer):
         fig.canvas.mpl_connect("button_release_event", self._on_release)
 
     def _build_scene(self, size) -> None:
-        self.viewer = render_on_any_thread(scene.Viewer(size=size))
+        self.viewer = scene.Viewer(size=size)
         self.body = self.viewer.add_mesh(self.mesh)
         self._body_points = np.empty((self.mesh.vertices.shape[0], 3))
         self.ghosts = self.viewer.add_mesh(
@@ -417,21 +412,10 @@ class Studio(Explorer):
         box.add_class("kfanim-studio")
         return box
 
-    def _follow(self, position: np.ndarray) -> None:
-        """A close-up: the camera at a fixed offset from the object's position."""
-        camera = self.viewer.plotter.camera
-        offset = np.asarray(VIEW_DIRECTION) / np.linalg.norm(VIEW_DIRECTION)
-        camera.focal_point = tuple(position)
-        camera.position = tuple(position + 4.6 * self.mesh.radius * offset)
-        camera.up = (0.0, 1.0, 0.0)
-
     def _frame_camera(self) -> None:
         """Point the camera at the whole motion (all frames and the dense path)."""
         times = np.linspace(0.0, max(self.animation.duration, 1e-9), self.PATH_SAMPLES)
-        extent = motion_points(self.animation, self.mesh, times)
-        width, height = self.viewer.size
-        position, focus = camera_for(extent, aspect=width / height)
-        self.viewer.look_at(position=position, focus=focus, up=(0.0, 1.0, 0.0))
+        frame_motion(self.viewer, self.animation, self.mesh, times)
 
     # -- state -> widgets and pictures ----------------------------------------------------
     @property
@@ -642,7 +626,7 @@ class Studio(Explorer):
         self.mesh.transformed(pose[:3, :3], pose[:3, 3], out=self._body_points)
         self.viewer.set_points(self.body, self._body_points)
         if self.follow.value:
-            self._follow(pose[:3, 3])
+            follow_camera(self.viewer.plotter.camera, pose[:3, 3], self.mesh.radius)
         self.viewer.plotter.renderer.reset_camera_clipping_range()
         self.viewer.render()
         for cursor in (self.timeline_cursor, self.graph_cursor):
@@ -669,14 +653,7 @@ class Studio(Explorer):
 
     def set_time(self, time: float) -> None:
         """Show the animation at ``time`` (s), clamped to [0, duration]."""
-        self.time = float(np.clip(time, 0.0, self.animation.duration))
-        self._syncing = True
-        try:
-            frame = int(round(self.time * self.animation.fps))
-            self.frame.value = frame
-            self.play.value = frame
-        finally:
-            self._syncing = False
+        self._move_sliders(time)
         self._show_time()
 
     def select_key(self, track_name: str, index: int) -> None:
@@ -826,18 +803,13 @@ class Studio(Explorer):
         return path
 
     # -- callbacks (guarded: an error becomes the message line) ---------------------------
+    @in_scene_thread
     @guarded
-    def _on_play(self, change) -> None:
-        if not self._syncing and self.frame.value != change["new"]:
-            self.frame.value = change["new"]
-
-    @guarded
-    def _on_frame(self, change) -> None:
-        if self._syncing:
-            return
-        self.time = min(change["new"] / self.animation.fps, self.animation.duration)
+    def show_frame(self) -> None:
+        """Show the current time (the frame slider's callback, in the scene's thread)."""
         self._show_time()
 
+    @in_scene_thread
     @guarded
     def _on_track(self, change) -> None:
         if self._syncing or change["new"] is None:
@@ -849,6 +821,7 @@ class Studio(Explorer):
         self._update_graph(refit=True)
         self._show_time(redraw=True)
 
+    @in_scene_thread
     @guarded
     def _on_interpolation(self, change) -> None:
         if self._syncing or change["new"] is None or change["new"] == self.track.interpolation:
@@ -858,14 +831,17 @@ class Studio(Explorer):
         finally:
             self._sync_controls()
 
+    @in_scene_thread
     @guarded
     def _on_add(self, _button) -> None:
         self.add_key()
 
+    @in_scene_thread
     @guarded
     def _on_delete(self, _button) -> None:
         self.delete_key()
 
+    @in_scene_thread
     @guarded
     def _on_key_time(self, change) -> None:
         if self._syncing or self.selected is None:
@@ -875,6 +851,7 @@ class Studio(Explorer):
         finally:
             self._sync_key_fields()
 
+    @in_scene_thread
     @guarded
     def _on_key_value(self, change) -> None:
         if self._syncing or self.selected is None:
@@ -888,50 +865,46 @@ class Studio(Explorer):
         finally:
             self._sync_key_fields()
 
+    @in_scene_thread
     @guarded
     def _on_ghosts(self, change) -> None:
         self._update_ghosts()
         self._show_time()
 
+    @in_scene_thread
     @guarded
     def _on_follow(self, change) -> None:
         if not change["new"]:
             self._frame_camera()
         self._show_time()
 
+    @in_scene_thread
     @guarded
     def _on_show_path(self, change) -> None:
         self._update_path()
         self._show_time()
 
-    @staticmethod
-    def _uploaded(change) -> tuple[bytes, str] | None:
-        files = change["new"]
-        if not files:
-            return None
-        entry = files[0]
-        return bytes(entry["content"]), str(entry.get("name", "<upload>"))
+    def _take_upload(self, change, upload: widgets.FileUpload, load) -> None:
+        """Pass the uploaded file's bytes and name to ``load``, then empty the upload button."""
+        if not change["new"]:
+            return
+        entry = change["new"][0]
+        try:
+            load(bytes(entry["content"]), str(entry.get("name", "<upload>")))
+        finally:
+            upload.value = ()
 
+    @in_scene_thread
     @guarded
     def _on_animation_upload(self, change) -> None:
-        upload = self._uploaded(change)
-        if upload is None:
-            return
-        try:
-            self.load_animation_bytes(*upload)
-        finally:
-            self.animation_upload.value = ()
+        self._take_upload(change, self.animation_upload, self.load_animation_bytes)
 
+    @in_scene_thread
     @guarded
     def _on_mesh_upload(self, change) -> None:
-        upload = self._uploaded(change)
-        if upload is None:
-            return
-        try:
-            self.load_mesh_bytes(*upload)
-        finally:
-            self.mesh_upload.value = ()
+        self._take_upload(change, self.mesh_upload, self.load_mesh_bytes)
 
+    @in_scene_thread
     @guarded
     def _on_default(self, _button) -> None:
         self.set_mesh(default_mesh())
@@ -968,6 +941,7 @@ class Studio(Explorer):
                 best = (float(distance[index]), index, component)
         return None if best is None else best[1:]
 
+    @in_scene_thread
     @guarded
     def _on_press(self, event) -> None:
         if event.button != 1 or event.inaxes is None or event.xdata is None:
@@ -986,6 +960,7 @@ class Studio(Explorer):
                 return
         self.set_time(snap_time(event.xdata, self.animation.fps))
 
+    @in_scene_thread
     @guarded
     def _on_motion(self, event) -> None:
         if self._drag is None or event.xdata is None or self.selected is None:
@@ -1004,6 +979,7 @@ class Studio(Explorer):
         shown[component] = round(float(event.ydata), 4)
         self.move_key(time=time, value=from_display(track, shown))
 
+    @in_scene_thread
     @guarded
     def _on_release(self, event) -> None:
         if self._drag is None:

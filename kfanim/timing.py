@@ -19,7 +19,7 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._validate import _fmt, as_float_array, check_finite, check_parameter
+from ._validate import _fmt, as_float_array, check_finite, check_integer, check_parameter
 
 __all__ = [
     "Easing",
@@ -226,14 +226,10 @@ class ArcLength:
                 f"curve must be a curve, called as curve(t) (a kfanim.curves curve or a vector "
                 f"Track); got {curve!r:.60}"
             )
-        if isinstance(samples, bool) or not isinstance(samples, int | np.integer) or samples < 2:
-            raise ValueError(f"samples must be an integer >= 2; got samples = {samples!r}")
-        if isinstance(refine, bool) or not isinstance(refine, int | np.integer) or refine < 0:
-            raise ValueError(f"refine must be an integer >= 0; got refine = {refine!r}")
         self.curve = curve
+        self.samples = check_integer("samples", samples, 2)
+        self.refine = check_integer("refine", refine, 0)
         self.t0, self.t1 = _curve_domain(curve, t0, t1)
-        self.samples = int(samples)
-        self.refine = int(refine)
         self.method = "gauss" if callable(getattr(curve, "derivative", None)) else "chords"
         self.times = _table_times(curve, self.t0, self.t1, self.samples)
         if self.method == "gauss":
@@ -308,11 +304,10 @@ class ArcLength:
     def constant_speed_times(self, n: int) -> np.ndarray:
         """n times (t0 first, t1 last) at which the curve's points are equally far apart
         along the path: evaluating ``curve`` there moves it at constant speed."""
-        if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 2:
-            raise ValueError(f"n must be an integer >= 2; got n = {n!r}")
+        n = check_integer("n", n, 2)
         if self.length == 0.0:  # the curve stands still: every time is as good
-            return np.linspace(self.t0, self.t1, int(n))
-        times = self.time_at(np.linspace(0.0, self.length, int(n)))
+            return np.linspace(self.t0, self.t1, n)
+        times = self.time_at(np.linspace(0.0, self.length, n))
         times[0], times[-1] = self.t0, self.t1
         return times
 

@@ -698,9 +698,14 @@ def test_factorial_scaling_of_high_derivatives():
     assert Bezier(points).derivative(0.3, 4) == pytest.approx(math.factorial(4))
 
 
-def test_bench_quick_runs():
+def test_bench_quick_runs(monkeypatch):
+    """The benchmark runs and gives well-formed rows (its speed is for ``make bench``)."""
+    import gc
+
     from benchmarks import bench_curves
     from benchmarks._harness import Comparison
+
+    monkeypatch.setattr(gc, "collect", lambda: 0)  # timing hygiene: ~0.1 s a call in a test run
 
     rows = bench_curves.run(quick=True)
     assert len(rows) >= 5

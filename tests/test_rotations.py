@@ -514,12 +514,32 @@ def test_cross_on_the_lessons_example_and_the_slides_step_two():
     assert np.linalg.norm(M - slide) > np.linalg.norm(M - ours) + 1.0
 
 
+def gram_schmidt_a_then_c(M):
+    """The oracle for 'cross': numpy's QR of the columns (a~, c~) gives a and c (signs made
+    positive along a~ and c~), and b completes the right-handed frame: b = c x a."""
+    Q, upper = np.linalg.qr(M[:, [0, 2]])
+    a, c = (Q * np.sign(np.diag(upper))).T
+    return np.column_stack([a, np.cross(c, a), c])
+
+
+@given(angles=angle_triples, noise=perturbations)
+def test_cross_is_gram_schmidt_of_a_and_c_and_close_to_scipys_nearest_rotation(angles, noise):
+    """Independent of the formula: a QR factorization, and scipy's polar factor. The slide's
+    b = a x c~ would be the same rotation turned 180 degrees about a, far from both."""
+    M = kf.fixed_angles(angles) + noise
+    cross = kf.reorthonormalize(M, "cross")
+    np.testing.assert_allclose(cross, gram_schmidt_a_then_c(M), atol=1e-12)
+    unitary, _ = polar(M)
+    assume(np.linalg.det(unitary) > 0)
+    assert kf.rotation_angle(cross, unitary) < 2.5 * np.linalg.norm(noise) + 1e-12
+
+
 def test_reorthonormalize_stacks():
     M = kf.matrix_lerp(*random_rotations(2), np.linspace(0, 1, 7))
-    for method in ("cross", "svd"):
-        R = kf.reorthonormalize(M, method)
-        assert R.shape == (7, 3, 3)
-        assert kf.is_rotation(R).all()
+    cross, svd = kf.reorthonormalize(M, "cross"), kf.reorthonormalize(M, "svd")
+    assert cross.shape == svd.shape == (7, 3, 3)
+    np.testing.assert_allclose(cross, [gram_schmidt_a_then_c(m) for m in M], atol=1e-12)
+    np.testing.assert_allclose(svd, [polar(m)[0] for m in M], atol=1e-12)
 
 
 # quaternions ----------------------------------------------------------------------------------
@@ -670,6 +690,21 @@ def test_nlerp_is_unit_and_agrees_with_slerp_at_ends_and_middle(q1, q2, u):
         assert same_rotation_quat(kf.nlerp(q1, q2, at), kf.slerp(q1, q2, at), atol=1e-12)
 
 
+@given(q1=quaternion, q2=quaternion, u=unit_interval)
+def test_nlerp_is_slerp_at_a_reparametrized_u(q1, q2, u):
+    """nlerp's chord point (1-u) q1 + u q2 lies on slerp's arc, at the angle theta with
+    tan(theta) = u sin(W) / (1 - u + u cos(W)) (W: the angle between the unit keys). Oracle:
+    scipy's Slerp at u' = theta / W."""
+    a, b = q1 / np.linalg.norm(q1), q2 / np.linalg.norm(q2)
+    b = -b if a @ b < 0 else b
+    omega = np.arccos(np.clip(a @ b, -1.0, 1.0))
+    assume(omega > 1e-6)
+    theta = np.arctan2(u * np.sin(omega), 1 - u + u * np.cos(omega))
+    keys = Rotation.from_quat(np.stack([a, b]), scalar_first=True)
+    expected = as_wxyz(Slerp([0.0, 1.0], keys)(theta / omega))
+    assert same_rotation_quat(kf.nlerp(q1, q2, u), expected, atol=1e-9)
+
+
 def test_slerp_of_equal_keys_falls_back_to_nlerp():
     q = kf.quat_from_axis_angle([1, 2, 3], 0.7)
     path = kf.slerp(q, q, np.linspace(0, 1, 5))
@@ -729,9 +764,13 @@ def test_cos_sin_from_one_tangent_is_accurate(scale):
 # the benchmark module runs (not its speed) ---------------------------------------------------
 
 
-def test_benchmark_quick_run_gives_well_formed_rows():
+def test_benchmark_quick_run_gives_well_formed_rows(monkeypatch):
+    import gc
+
     from benchmarks import bench_rotations
     from benchmarks._harness import Comparison
+
+    monkeypatch.setattr(gc, "collect", lambda: 0)  # timing hygiene: ~0.1 s a call in a test run
 
     rows = bench_rotations.run(quick=True)
     assert len(rows) == 5

@@ -336,7 +336,7 @@ def test_apply_rigid_to_one_point_and_checked_out():
 
 @pytest.mark.parametrize("atol", [None, "0.1", -1.0, np.nan, True])
 def test_tolerances_must_be_numbers(atol):
-    with pytest.raises(ValueError, match=rf"atol must be a (finite )?number >= 0; got atol = "):
+    with pytest.raises(ValueError, match=r"atol must be a (finite )?number >= 0; got atol = "):
         kf.rigid(EYE, atol=atol)
     with pytest.raises(ValueError, match=r"atol must be"):
         kf.is_rotation(EYE, atol=atol)

@@ -455,30 +455,70 @@ def test_follow_puts_the_camera_on_the_object_and_back(studio):
     np.testing.assert_allclose(studio.viewer.plotter.camera.position, overview, atol=1e-9)
 
 
-def test_widget_callbacks_may_render_on_another_thread(studio):
-    """JupyterLab 4.6 runs widget callbacks on a kernel subshell thread, cells on the main one."""
+def test_widget_callbacks_on_another_thread_edit_the_scene_in_its_own():
+    """JupyterLab 4.6 runs widget callbacks on a kernel subshell thread, cells on the main one.
+
+    OpenGL belongs to the thread that made the viewer: a callback on another thread hands its
+    scene edits (points, camera, render) to that thread's event loop, a burst costs one render,
+    and the picture is a real scene showing the pose at the slider's frame.
+    """
+    import asyncio
     import threading
 
     from kfanim.widgets.application import keypress_explorer
 
-    explorer = keypress_explorer()
-    try:
-        pictures = []
+    async def main():
+        owner = threading.current_thread()
+        studio, explorer = st.Studio(), keypress_explorer()
+        try:
+            apps = (studio, explorer)
+            renders, edits = [], set()  # (app index, thread) of every render; edit threads
+            for index, app in enumerate(apps):
+                render_window, set_points = app.viewer._render_window, app.viewer.set_points
 
-        def scrub(frame):
-            studio.frame.value = frame
-            explorer.frame.value = frame
-            pictures.append((studio.viewer.pixels().mean(), explorer.viewer.pixels().mean()))
+                def spy(index=index, render_window=render_window):
+                    renders.append((index, threading.current_thread()))
+                    render_window()
 
-        for frame in (40, 80):
-            worker = threading.Thread(target=scrub, args=(frame,))
+                def edit(poly, points, set_points=set_points):
+                    edits.add(threading.current_thread())
+                    set_points(poly, points)
+
+                app.viewer._render_window, app.viewer.set_points = spy, edit
+
+            def scrub(frames):
+                for frame in frames:
+                    studio.frame.value = frame
+                    explorer.frame.value = frame
+                studio.ghost_every.value = 1.0  # ghosts: a scene edit of another callback
+                explorer.on_key({"type": "keydown", "key": "w"})
+
+            worker = threading.Thread(target=scrub, args=((20, 40, 80),))
             worker.start()
             worker.join()
-            scrub(frame + 5)  # and back on the main thread
-        assert len(pictures) == 4
-        assert all(a > 200 and b > 200 for a, b in pictures), pictures  # white, not GL garbage
-    finally:
-        explorer.viewer.close()
+            assert renders == [] and edits == set()  # the other thread touched no scene
+            await asyncio.sleep(0.1)
+            assert {thread for _, thread in renders} == {owner} and edits == {owner}
+            assert [index for index, _ in renders].count(0) == 2  # one for the burst, one ghosts
+            assert [index for index, _ in renders].count(1) == 2  # one for the burst, one key
+            shown = [
+                (studio, studio.body, studio.mesh, np.eye(3)),
+                (explorer, explorer.render_model, explorer.original, explorer.nudge),
+            ]
+            for app, body, mesh, nudge in shown:
+                pose = app.animation.pose(80 / app.animation.fps)
+                R, t = pose[:3, :3] @ nudge, pose[:3, 3]
+                np.testing.assert_allclose(body.points, mesh.vertices @ R.T + t, atol=1e-9)
+                picture = app.viewer.pixels()
+                assert picture.mean() > 200 and picture.std() > 5  # white with a scene, no garbage
+            ghosts = st.ghost_times(studio.animation.duration, 1.0, studio.MAX_GHOSTS)
+            assert studio.ghosts.n_points == studio.mesh.vertices.shape[0] * ghosts.size > 0
+            assert studio.last_error is None and explorer.last_error is None
+        finally:
+            studio.viewer.close()
+            explorer.viewer.close()
+
+    asyncio.run(main())
 
 
 def test_the_latency_benchmark_runs():

@@ -193,20 +193,20 @@ def test_length_at_and_time_at_are_inverse():
 
 @given(st.lists(st.floats(-5, 5), min_size=4, max_size=4), st.integers(2, 40))
 def test_constant_speed_times_cut_the_path_into_equal_lengths(coords, n):
-    """Each step between successive times covers length / (n - 1) of the path, measured by
-    scipy's adaptive quadrature of the speed (the oracle)."""
+    """Each step between successive times covers length / (n - 1) of the path. Oracle: the
+    length of a polyline through 20001 points of the curve (chord error ~1e-9), which also
+    measures paths that stop and turn back (a cusp, where the speed has a kink)."""
     points = np.array([[0.0, 0.0], [1.0, coords[0]], [coords[1], coords[2]], [3.0, coords[3]]])
     curve = kf.Bezier(points)
-    arc = ArcLength(curve, samples=256)
+    arc = ArcLength(curve)
     times = arc.constant_speed_times(n)
     assert times[0] == 0.0 and times[-1] == 1.0
     assert np.all(np.diff(times) >= 0)
-
-    def speed(u):
-        return np.linalg.norm(curve.derivative(u))
-
-    steps = [integrate.quad(speed, a, b, epsabs=1e-12)[0] for a, b in itertools.pairwise(times)]
-    np.testing.assert_allclose(steps, arc.length / (n - 1), rtol=0, atol=1e-7 * arc.length)
+    dense = np.linspace(0.0, 1.0, 20_001)
+    polyline = np.linalg.norm(np.diff(curve(dense), axis=0), axis=1)
+    covered = np.interp(times, dense, np.concatenate([[0.0], np.cumsum(polyline)]))
+    np.testing.assert_allclose(covered[-1], arc.length, rtol=1e-7)
+    np.testing.assert_allclose(np.diff(covered), arc.length / (n - 1), atol=1e-7 * arc.length)
 
 
 def test_arc_length_argument_errors():

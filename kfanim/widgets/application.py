@@ -15,6 +15,7 @@ worked solution.
 
 from __future__ import annotations
 
+import functools
 import html
 import inspect
 import json
@@ -22,6 +23,7 @@ import tempfile
 import textwrap
 from collections.abc import Callable, Mapping
 from pathlib import Path
+from types import MethodType
 
 import ipywidgets as widgets
 import numpy as np
@@ -576,7 +578,63 @@ KEY_BINDINGS = {
 }
 
 
-class KeyPressExplorer(Explorer):
+# -- shared with the studio: callbacks that edit the 3D scene, the Play button ---------------
+def in_scene_thread(method: Callable) -> Callable:
+    """Decorator for widget callbacks that edit ``self.viewer``'s scene (points, camera, render).
+
+    ipykernel 7 may run a widget callback in a subshell thread, while OpenGL belongs to the
+    thread that made the viewer: there the whole callback is handed to that thread's event loop
+    (``Viewer.defer``). A method without arguments reads the latest state when it runs, so a
+    burst of calls waiting for the loop costs one run; a method with arguments (an event) runs
+    once per call. Put it above ``@guarded``, so the deferred run is guarded too.
+    """
+
+    @functools.wraps(method)
+    def callback(self, *args):
+        if args:
+            job = functools.partial(callback, self, *args)
+        else:
+            job = MethodType(callback, self)  # equal on every call: coalesced
+        if self.viewer.defer(job, coalesce=not args):
+            return None
+        return method(self, *args)
+
+    return callback
+
+
+class FramePlayer:
+    """Mixin: a Play button jslinked to a frame slider (``self.play``, ``self.frame``).
+
+    Frame k shows ``time = k / fps`` of ``self.animation``; the subclass defines ``viewer``,
+    ``_syncing`` and ``show_frame()`` (decorated ``@in_scene_thread``: a burst of slider events
+    costs one render).
+    """
+
+    @guarded
+    def _on_play(self, change) -> None:
+        if not self._syncing and self.frame.value != change["new"]:
+            self.frame.value = change["new"]
+
+    @guarded
+    def _on_frame(self, change) -> None:
+        if self._syncing:
+            return
+        self.time = min(change["new"] / self.animation.fps, self.animation.duration)
+        self.show_frame()
+
+    def _move_sliders(self, time: float) -> None:
+        """Set ``self.time`` (clamped to the animation) and the two sliders, no callbacks."""
+        self.time = float(np.clip(time, 0.0, self.animation.duration))
+        self._syncing = True
+        try:
+            frame = int(round(self.time * self.animation.fps))
+            self.frame.value = frame
+            self.play.value = frame
+        finally:
+            self._syncing = False
+
+
+class KeyPressExplorer(FramePlayer, Explorer):
     """The lesson's task 2 live: on each key press, transform the original vertices and update
     the render model (``viewer.set_points``), then render.
 
@@ -593,7 +651,6 @@ class KeyPressExplorer(Explorer):
         super().__init__()
         from .. import keyframes, scene
         from .. import mesh as meshes
-        from ..render import render_on_any_thread
 
         self.transform = transform
         self.original = _as_mesh(meshes.default_mesh() if mesh is None else mesh)
@@ -608,9 +665,7 @@ class KeyPressExplorer(Explorer):
         self._syncing = False
         # The image backend: the picture is a DOM element that takes focus and key presses.
         # Two views of one render model: the whole flight, and a close-up that follows it.
-        self.viewer = render_on_any_thread(
-            scene.Viewer(size=size, shape=(1, 2), backend_name="image")
-        )
+        self.viewer = scene.Viewer(size=size, shape=(1, 2), backend_name="image")
         self.viewer.subplot(0)
         self.render_model = self.viewer.add_mesh(self.original)
         times = np.linspace(0.0, max(self.animation.duration, 1e-9), 200)
@@ -627,22 +682,17 @@ class KeyPressExplorer(Explorer):
         self.show_info("Point at the picture, then press keys (see the table).")
 
     def _frame_overview(self, times: np.ndarray) -> None:
-        from ..render import camera_for, motion_points
+        from ..render import frame_motion
 
-        extent = motion_points(self.animation, self.original, times)
         width, height = self.viewer.size
-        position, focus = camera_for(extent, aspect=width / 2 / height)
-        self.viewer.look_at(position=position, focus=focus, all_views=False)
+        frame_motion(self.viewer, self.animation, self.original, times, aspect=width / 2 / height,
+                     all_views=False)  # fmt: skip
 
     def _follow(self, t: np.ndarray) -> None:
         """Put the close-up camera at a fixed offset from the object's position ``t``."""
-        from ..render import VIEW_DIRECTION
+        from ..render import follow_camera
 
-        camera = self.viewer.plotter.renderers[1].camera
-        offset = np.asarray(VIEW_DIRECTION) / np.linalg.norm(VIEW_DIRECTION)
-        camera.focal_point = tuple(t)
-        camera.position = tuple(t + 4.6 * self.original.radius * offset)
-        camera.up = (0.0, 1.0, 0.0)
+        follow_camera(self.viewer.plotter.renderers[1].camera, t, self.original.radius)
         self.viewer.plotter.renderers[1].reset_camera_clipping_range()
 
     def _build_widgets(self) -> None:
@@ -701,15 +751,11 @@ class KeyPressExplorer(Explorer):
         self.viewer.plotter.renderers[0].reset_camera_clipping_range()
         self.viewer.render()
 
-    def _set_time(self, time: float) -> None:
-        self.time = float(np.clip(time, 0.0, self.animation.duration))
-        self._syncing = True
-        try:
-            frame = int(round(self.time * self.animation.fps))
-            self.frame.value = frame
-            self.play.value = frame
-        finally:
-            self._syncing = False
+    @in_scene_thread
+    @guarded
+    def show_frame(self) -> None:
+        """Show the current time (the frame slider's callback, in the scene's thread)."""
+        self.update()
 
     def press(self, key: str) -> str:
         """Do what ``key`` does (see ``KEY_BINDINGS``); returns the line shown in the log."""
@@ -726,7 +772,7 @@ class KeyPressExplorer(Explorer):
             else:
                 earlier = self.key_times[self.key_times < self.time - 1e-9]
                 target = earlier[-1] if earlier.size else self.key_times[0]
-            self._set_time(target)
+            self._move_sliders(target)
             index = int(np.argmin(np.abs(self.key_times - self.time)))
             line = (
                 f"{key}: {what}: key frame {index + 1} of {self.key_times.size} "
@@ -743,6 +789,7 @@ class KeyPressExplorer(Explorer):
         self.update()
         return line
 
+    @in_scene_thread
     @guarded
     def on_key(self, event: dict) -> None:
         """The ipyevents handler: ``event["key"]`` is the key pressed."""
@@ -751,18 +798,6 @@ class KeyPressExplorer(Explorer):
         self.last_action = self.press(str(event.get("key", "")))
         self.log.value = f"<code>{html.escape(self.last_action)}</code>"
         self.clear_message()
-
-    @guarded
-    def _on_play(self, change) -> None:
-        if not self._syncing and self.frame.value != change["new"]:
-            self.frame.value = change["new"]
-
-    @guarded
-    def _on_frame(self, change) -> None:
-        if self._syncing:
-            return
-        self.time = min(change["new"] / self.animation.fps, self.animation.duration)
-        self.update()
 
     def snapshot_png(self) -> bytes:
         return self.viewer.screenshot()
