@@ -41,7 +41,7 @@ def as_float_array(name: str, value: ArrayLike) -> np.ndarray:
     Refused (numpy would convert them silently): None, True/False, text (also ``"1.5"``),
     complex numbers and ragged nested lists.
     """
-    if isinstance(value, np.ndarray) and value.dtype == np.float64:
+    if type(value) is np.ndarray and value.dtype == np.float64:
         return value
     try:
         raw = np.asarray(value)

@@ -13,6 +13,7 @@ comes from :mod:`kfanim.curves`; the helpers here only place it on the screen.
 
 from __future__ import annotations
 
+import io
 import warnings
 from collections.abc import Iterable, Sequence
 from contextlib import contextmanager
@@ -161,39 +162,49 @@ def new_figure(figsize: tuple[float, float] = (7.0, 4.5), **kwargs) -> Figure:
     return fig
 
 
-@contextmanager
-def _fast_png():
-    """PNG encoding at zlib level 1 with run-length strategy (the frames ipympl sends are
-    diffs, mostly zeros): about 1.5 times as fast as the default, as small."""
-    from PIL import Image
-
-    original = Image.Image.save
-
-    def save(image, fp, format=None, **params):
-        params.setdefault("compress_level", 1)
-        params.setdefault("compress_type", 3)  # zlib's Z_RLE
-        return original(image, fp, format, **params)
-
-    Image.Image.save = save
-    try:
-        yield
-    finally:
-        Image.Image.save = original
-
-
 _FAST_CANVAS = None
 
 
+def _encode_png(rgba: np.ndarray) -> bytes:
+    """PNG at zlib level 1 with the run-length strategy: the frames ipympl sends are diffs,
+    mostly zeros, so this is about 1.5 times as fast as the default and as small."""
+    from PIL import Image
+
+    with io.BytesIO() as png:
+        Image.fromarray(rgba).save(png, format="png", compress_level=1, compress_type=3)
+        return png.getvalue()
+
+
 def _fast_canvas_class():
-    """ipympl's Canvas, encoding the frames it sends to the browser faster."""
+    """ipympl's Canvas, encoding the frames it sends to the browser faster.
+
+    ``get_diff_image`` follows matplotlib's ``FigureCanvasWebAggCore.get_diff_image`` (the
+    frame, or its difference to the last frame sent) and changes only the PNG encoding.
+    """
     global _FAST_CANVAS
     if _FAST_CANVAS is None:
         from ipympl.backend_nbagg import Canvas
 
         class FastCanvas(Canvas):
             def get_diff_image(self):
-                with _fast_png():
-                    return super().get_diff_image()
+                if not self._png_is_old:
+                    return None
+                pixels = np.asarray(self.get_renderer().buffer_rgba())
+                buff = pixels.view(np.uint32).squeeze(2)
+                if (
+                    self._force_full
+                    or buff.shape != self._last_buff.shape
+                    or (pixels[:, :, 3] != 255).any()
+                ):
+                    self.set_image_mode("full")
+                    output = buff
+                else:
+                    self.set_image_mode("diff")
+                    output = np.where(buff != self._last_buff, buff, 0)
+                self._last_buff = buff.copy()
+                self._force_full = False
+                self._png_is_old = False
+                return _encode_png(output.view(np.uint8).reshape((*output.shape, 4)))
 
         _FAST_CANVAS = FastCanvas
     return _FAST_CANVAS

@@ -428,6 +428,7 @@ def angles_from_matrix(
     """
     check_order(order)
     _check_kind(kind)
+    # _any_matrix: the angles of the quaternion fitted to any matrix (a matrix-lerp track's)
     quats = _quaternions(_as_matrices("R", R), None if _any_matrix else "R")
     lead = quats.shape[:-1]
     flat = quats.reshape(-1, 4)

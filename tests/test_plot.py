@@ -252,3 +252,34 @@ def test_continuity_figure_shows_c0_c1_c2():
     assert jumps(cr_acceleration).min() > 0.1
     assert jumps(spline_acceleration).max() < 1e-4
     rendered(fig)
+
+
+def test_fast_canvas_frames_decode_to_matplotlibs_frames():
+    """The faster PNG encoding of browser frames changes the bytes, never the pixels."""
+    import io
+
+    import numpy as np
+    from matplotlib.backends.backend_webagg_core import FigureCanvasWebAggCore
+    from PIL import Image
+
+    from kfanim import plot
+
+    fig = plot.new_figure((3.0, 2.0))
+    ax = fig.add_subplot()
+    (line,) = ax.plot([0, 1], [0, 1])
+    canvas = fig.canvas
+    frames = []
+    for y in ([0, 1], [1, 0]):
+        line.set_ydata(y)
+        canvas.draw()
+        state = canvas._last_buff.copy()
+        canvas._png_is_old = True
+        ours = canvas.get_diff_image()
+        mode = canvas._current_image_mode
+        canvas._last_buff, canvas._png_is_old = state, True
+        reference = FigureCanvasWebAggCore.get_diff_image(canvas)
+        assert canvas._current_image_mode == mode
+        decode = lambda data: np.asarray(Image.open(io.BytesIO(data)))  # noqa: E731
+        np.testing.assert_array_equal(decode(ours), decode(reference))
+        frames.append(mode)
+    assert frames[-1] == "diff"
