@@ -135,8 +135,7 @@ def check_parameter(name: str, u: ArrayLike, low: float = 0.0, high: float = 1.0
     if arr.ndim > 1:
         raise ValueError(f"{name} must be a scalar or one-dimensional; got shape {arr.shape}")
     check_finite(name, arr)
-    below, above = arr < low, arr > high
-    if below.any() or above.any():
+    if (arr < low).any() or (arr > high).any():
         slack = PARAMETER_ROUNDING * max(high - low, abs(low), abs(high))
         outside = (arr < low - slack) | (arr > high + slack)
         if outside.any():

@@ -175,32 +175,57 @@ def _encode_png(rgba: np.ndarray) -> bytes:
         return png.getvalue()
 
 
-def _fast_canvas_class():
-    """ipympl's Canvas, encoding the frames it sends to the browser faster.
+# A diff frame may cover at most this share of the figure; past it, a full frame is cheaper.
+_DIFF_LIMIT = 0.3
 
-    ``get_diff_image`` follows matplotlib's ``FigureCanvasWebAggCore.get_diff_image`` (the
-    frame, or its difference to the last frame sent) and changes only the PNG encoding.
+
+def _fast_canvas_class():
+    """ipympl's Canvas, with frames that survive being dropped by the browser.
+
+    ipympl's browser side sets each new frame as the source of one image without waiting for
+    the previous one to load, so during a drag some frames are never drawn. matplotlib's diff
+    frames (the pixels that changed since the *previous* frame) then leave stale pieces of
+    curves behind. Here a diff frame holds every pixel that differs from the last *full* frame
+    at any time since it: each diff then repaints all that any dropped frame would have, and
+    the last frame of a burst, which nothing replaces, always leaves the right picture. After a
+    full frame the next one is full too, in case the first was dropped. PNGs are encoded at
+    zlib level 1 with the run-length strategy (diffs are mostly zeros): about 1.5 times as fast
+    as the default, as small.
     """
     global _FAST_CANVAS
     if _FAST_CANVAS is None:
         from ipympl.backend_nbagg import Canvas
 
         class FastCanvas(Canvas):
+            _key_frame = None  # the last full frame (uint32 pixels)
+            _changed = None  # pixels that differed from it in any frame since
+            _fulls_due = 0
+
             def get_diff_image(self):
                 if not self._png_is_old:
                     return None
                 pixels = np.asarray(self.get_renderer().buffer_rgba())
                 buff = pixels.view(np.uint32).squeeze(2)
-                if (
+                key = self._key_frame
+                full = (
                     self._force_full
-                    or buff.shape != self._last_buff.shape
+                    or self._fulls_due > 0
+                    or key is None
+                    or buff.shape != key.shape
                     or (pixels[:, :, 3] != 255).any()
-                ):
+                )
+                if not full:
+                    np.logical_or(self._changed, buff != key, out=self._changed)
+                    full = self._changed.mean() > _DIFF_LIMIT
+                if full:
                     self.set_image_mode("full")
+                    self._fulls_due = 1 if self._fulls_due == 0 else self._fulls_due - 1
+                    self._key_frame = buff.copy()
+                    self._changed = np.zeros(buff.shape, dtype=bool)
                     output = buff
                 else:
                     self.set_image_mode("diff")
-                    output = np.where(buff != self._last_buff, buff, 0)
+                    output = np.where(self._changed, buff, 0)
                 self._last_buff = buff.copy()
                 self._force_full = False
                 self._png_is_old = False

@@ -7,7 +7,9 @@ the file's suffix. The camera frames the whole motion, so the object never leave
 The file is written to a temporary name in the same folder and renamed at the end: an
 interrupted render never leaves a half-written file under the requested name.
 
-Used by the studio's "Render" button and by the command line ``kfanim render OUT.gif``.
+Used by the studio's "Render" button and by the command line ``kfanim render OUT.gif``. The
+camera helpers ``frame_motion`` (the whole motion, centred) and ``follow_camera`` (a close-up)
+also place the live cameras of the studio and of notebook 10's key-press explorer.
 """
 
 from __future__ import annotations
@@ -33,8 +35,9 @@ __all__ = [
 #: File suffixes the renderer writes, and what each holds.
 FORMATS = {".gif": "animated GIF", ".mp4": "MP4 video (H.264)"}
 
-#: The direction from the scene's centre to the camera (y is up, as in ``kfanim.scene``).
-VIEW_DIRECTION = (1.0, 0.75, 1.5)
+#: The direction from the scene's centre to the camera (y is up, as in ``kfanim.scene``):
+#: about 35 degrees above the ground, 30 degrees from +z towards +x.
+VIEW_DIRECTION = (0.6, 0.8, 1.0)
 
 
 def motion_points(animation, mesh, times: np.ndarray) -> np.ndarray:
@@ -43,10 +46,7 @@ def motion_points(animation, mesh, times: np.ndarray) -> np.ndarray:
     Each pose is ``x -> A x + t`` (A the upper-left 3x3 of ``animation.pose(times)``); every
     posed vertex lies in the convex hull of its frame's 8 posed corners.
     """
-    low, high = np.asarray(mesh.bounds, dtype=float).reshape(2, 3)
-    corners = np.array(
-        [[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])]
-    )
+    corners = _box_corners(np.asarray(mesh.bounds, dtype=float).reshape(2, 3).T.ravel())
     poses = np.asarray(animation.pose(np.atleast_1d(np.asarray(times, dtype=float))))
     points = np.einsum("fij,cj->fci", poses[:, :3, :3], corners) + poses[:, None, :3, 3]
     return points.reshape(-1, 3)
@@ -56,6 +56,13 @@ def motion_bounds(animation, mesh, times: np.ndarray) -> np.ndarray:
     """Bounds ``(xmin, xmax, ymin, ymax, zmin, zmax)`` of the posed mesh over all ``times``."""
     points = motion_points(animation, mesh, times)
     return np.column_stack([points.min(axis=0), points.max(axis=0)]).ravel()
+
+
+def _box_corners(bounds) -> np.ndarray:
+    low, high = np.asarray(bounds, dtype=float).reshape(3, 2).T
+    return np.array(
+        [[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])]
+    )
 
 
 def camera_for(
@@ -68,37 +75,39 @@ def camera_for(
 ):
     """Camera ``(position, focus)`` looking along ``-direction`` that sees all ``points``.
 
-    ``points`` (k, 3), or bounds ``(xmin, xmax, ..., zmax)`` for the 8 corners of a box. The
-    focus is the centre c of their box. Each point p, in camera axes (right r, up u, towards the
-    camera d), must fit the view cone: ``|(p - c).u| <= tan(angle / 2) (D - (p - c).d)`` and
-    the same for r with the picture's ``aspect``; D is the smallest such distance, times
-    ``margin``.
+    ``points`` (k, 3), or bounds ``(xmin, xmax, ..., zmax)`` for the 8 corners of a box. Each
+    point p, in camera axes (right r, up u, towards the camera d) relative to the focus c, must
+    fit the view cone: ``|(p - c).u| <= tan(angle / 2) (D - (p - c).d)`` and the same for r with
+    the picture's ``aspect``; D is the smallest such distance, times ``margin``. The focus starts
+    at the centre of the points' box and is moved sideways (along r and u) to the middle of
+    what the camera sees, so the picture is centred; D is then computed for that focus.
     """
     points = np.asarray(points, dtype=float)
-    if points.shape == (6,):
-        low, high = points.reshape(3, 2).T
-        points = np.array(
-            [
-                [x, y, z]
-                for x in (low[0], high[0])
-                for y in (low[1], high[1])
-                for z in (low[2], high[2])
-            ]
-        )
-    points = points.reshape(-1, 3)
-    focus = (points.min(axis=0) + points.max(axis=0)) / 2.0
+    points = _box_corners(points) if points.shape == (6,) else points.reshape(-1, 3)
     towards = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
     right = np.cross(np.asarray(up, dtype=float), towards)
     right /= np.linalg.norm(right)
     upward = np.cross(towards, right)
-    corners = points - focus
     tan_v = np.tan(np.radians(view_angle) / 2.0)
     tan_h = tan_v * aspect
-    needed = corners @ towards + np.maximum(
-        np.abs(corners @ upward) / tan_v, np.abs(corners @ right) / tan_h
-    )
-    distance = margin * max(float(needed.max()), 1e-6)
-    return focus + distance * towards, focus
+
+    def distance_from(focus: np.ndarray) -> float:
+        corners = points - focus
+        needed = corners @ towards + np.maximum(
+            np.abs(corners @ upward) / tan_v, np.abs(corners @ right) / tan_h
+        )
+        return margin * max(float(needed.max()), 1e-6)
+
+    focus = (points.min(axis=0) + points.max(axis=0)) / 2.0
+    for _ in range(3):  # centre: the middle of the seen tangents -> shift at the focus depth
+        distance = distance_from(focus)
+        corners = points - focus
+        depth = distance - corners @ towards
+        across, along = corners @ right / depth, corners @ upward / depth
+        shift = (across.max() + across.min()) / 2.0 * right
+        shift = shift + (along.max() + along.min()) / 2.0 * upward
+        focus = focus + distance * shift
+    return focus + distance_from(focus) * towards, focus
 
 
 def frame_motion(viewer, animation, mesh, times, aspect: float | None = None, **look) -> None:

@@ -157,7 +157,7 @@ class Studio(FramePlayer, Explorer):
         self,
         animation: Animation | None = None,
         mesh: Mesh | None = None,
-        size: tuple[int, int] = (480, 360),
+        size: tuple[int, int] = (560, 420),
     ) -> None:
         super().__init__()
         animation = default_animation() if animation is None else animation

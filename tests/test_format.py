@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 from pathlib import Path
+from unittest import mock
 
 import numpy as np
 import pytest
@@ -158,7 +159,8 @@ def animations(draw):
 @given(animation=animations())
 def test_hypothesis_round_trip_is_bit_exact(tmp_path_factory, animation):
     path = tmp_path_factory.mktemp("roundtrip") / "a.json"
-    save_animation(animation, path)
+    with mock.patch.object(keyframes.os, "fsync"):  # durability is tested below; here, the bits
+        save_animation(animation, path)
     loaded = load_animation(path)
     assert loaded == animation
     assert loaded.fps == animation.fps and loaded.name == animation.name

@@ -254,9 +254,10 @@ def test_continuity_figure_shows_c0_c1_c2():
     rendered(fig)
 
 
-def test_fast_canvas_frames_decode_to_matplotlibs_frames():
-    """The faster PNG encoding of browser frames changes the bytes, never the pixels."""
+def _frames_of_a_drag(matplotlib_diffs=False):
+    """Draw a line at six places; return the (mode, pixels) frames ipympl sends the browser."""
     import io
+    import types
 
     import numpy as np
     from matplotlib.backends.backend_webagg_core import FigureCanvasWebAggCore
@@ -266,20 +267,48 @@ def test_fast_canvas_frames_decode_to_matplotlibs_frames():
 
     fig = plot.new_figure((3.0, 2.0))
     ax = fig.add_subplot()
-    (line,) = ax.plot([0, 1], [0, 1])
+    ax.set_ylim(-1, 7)
+    (line,) = ax.plot([0, 1], [0, 0], linewidth=3)
     canvas = fig.canvas
+    if matplotlib_diffs:
+        canvas.get_diff_image = types.MethodType(FigureCanvasWebAggCore.get_diff_image, canvas)
     frames = []
-    for y in ([0, 1], [1, 0]):
-        line.set_ydata(y)
+
+    def send_binary(data):
+        pixels = np.asarray(Image.open(io.BytesIO(data)))
+        frames.append((canvas._current_image_mode, pixels))
+
+    canvas.send_binary = send_binary
+    for y in range(7):
+        line.set_ydata([y, 6 - y])
         canvas.draw()
-        state = canvas._last_buff.copy()
-        canvas._png_is_old = True
-        ours = canvas.get_diff_image()
-        mode = canvas._current_image_mode
-        canvas._last_buff, canvas._png_is_old = state, True
-        reference = FigureCanvasWebAggCore.get_diff_image(canvas)
-        assert canvas._current_image_mode == mode
-        decode = lambda data: np.asarray(Image.open(io.BytesIO(data)))  # noqa: E731
-        np.testing.assert_array_equal(decode(ours), decode(reference))
-        frames.append(mode)
-    assert frames[-1] == "diff"
+    final = np.asarray(canvas.get_renderer().buffer_rgba()).copy()
+    return frames, final
+
+
+def _browser_shows(frames, dropped):
+    """ipympl's browser side: full frames replace, diff frames paint their opaque pixels."""
+    shown = None
+    for index, (mode, pixels) in enumerate(frames):
+        if index in dropped:
+            continue
+        if mode == "full" or shown is None:
+            shown = pixels.copy()
+        else:
+            opaque = pixels[:, :, 3] > 0
+            shown[opaque] = pixels[opaque]
+    return shown
+
+
+def test_dropped_frames_leave_no_stale_pixels():
+    """The browser drops frames during a drag; the last frame must still repair the picture."""
+    import numpy as np
+
+    dropped = {3, 4}
+    frames, final = _frames_of_a_drag()
+    assert len(frames) == 7 and frames[0][0] == "full"
+    assert [mode for mode, _ in frames[2:]] == ["diff"] * 5
+    np.testing.assert_array_equal(_browser_shows(frames, dropped), final)
+    # matplotlib's own diffs (against the previous frame) leave pieces of the old line behind
+    frames, final = _frames_of_a_drag(matplotlib_diffs=True)
+    assert not np.array_equal(_browser_shows(frames, dropped), final)
