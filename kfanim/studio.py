@@ -310,16 +310,8 @@ class Studio(FramePlayer, Explorer):
     def _build_figure(self) -> None:
         with plot.lesson_style():
             fig = plot.new_figure((6.2, 4.9), dpi=80)
-            grid = fig.add_gridspec(
-                2,
-                1,
-                height_ratios=[1.0, 1.8],
-                hspace=0.45,
-                left=0.17,
-                right=0.96,
-                top=0.94,
-                bottom=0.11,
-            )
+            margins = {"left": 0.17, "right": 0.96, "top": 0.94, "bottom": 0.11}
+            grid = fig.add_gridspec(2, 1, height_ratios=[1.0, 1.8], hspace=0.45, **margins)
             self.timeline_ax = fig.add_subplot(grid[0])
             self.graph_ax = fig.add_subplot(grid[1], sharex=self.timeline_ax)
             plot.style_axes(

@@ -7,18 +7,15 @@ kernel confirms what the handler did.
 
 from __future__ import annotations
 
-import time
-
 from .conftest import (
     errors_on_page,
     kernel_eval,
     open_notebook,
     run_all_cells,
-    screenshot_changes,
     wait_until_changed,
     wait_until_stable,
 )
-from .test_voila_studio import drag_slider, looks_rendered, readout
+from .test_voila_studio import looks_rendered, play_pause_and_scrub
 
 
 def test_lesson_10_key_press_play_and_scrub(jupyterlab, page, shots):
@@ -47,25 +44,6 @@ def test_lesson_10_key_press_play_and_scrub(jupyterlab, page, shots):
     assert action.startswith("d: yaw right"), action
     page.mouse.move(box["x"] - 50, box["y"] - 50)  # leave the picture: keys go to the page again
 
-    play = explorer.locator(".widget-play").first
-    play.locator("button:has(.fa-play)").click()
-    deadline, changed = time.monotonic() + 20, 0.0
-    while time.monotonic() < deadline and changed == 0.0:
-        page.wait_for_timeout(500)
-        changed = screenshot_changes(after_yaw, view.screenshot())
-    shots.take(explorer, "playing")
-    assert changed > 0.0, "the 3D view did not change while playing"
-    # JupyterLab sends widget messages to a kernel subshell (another thread): still a scene
-    assert looks_rendered(view.screenshot())
-    play.locator("button:has(.fa-pause)").click()
-    paused = wait_until_stable(view, timeout=15)
-
-    slider = explorer.locator(".widget-slider").first
-    frame_before = readout(slider)
-    drag_slider(page, slider, 120)
-    scrubbed = wait_until_changed(view, paused)
-    shots.take(explorer, "scrubbed")
-    assert readout(slider) != frame_before
-    assert screenshot_changes(paused, scrubbed) > 0.0
-    assert looks_rendered(scrubbed) and looks_rendered(after_key)
+    play_pause_and_scrub(page, explorer, view, after_yaw, shots, explorer, dx=120)
+    assert looks_rendered(after_key)
     assert errors_on_page(page) == []

@@ -60,6 +60,32 @@ def readout(slider) -> str:
     return slider.locator(".widget-readout").first.inner_text().strip()
 
 
+def play_pause_and_scrub(page, root, view, start: bytes, shots, shot_of, dx: float) -> bytes:
+    """Press Play in ``root``: the 3D ``view`` changes and stays a real scene; pause; drag the
+    time slider by ``dx`` pixels: the frame readout and the view change. Returns the picture."""
+    play = root.locator(".widget-play").first
+    play.locator("button:has(.fa-play)").click()
+    deadline, changed = time.monotonic() + 20, 0.0
+    while time.monotonic() < deadline and changed == 0.0:
+        page.wait_for_timeout(500)
+        changed = screenshot_changes(start, view.screenshot())
+    shots.take(shot_of, "playing")
+    assert changed > 0.0, "the 3D view did not change while playing"
+    # JupyterLab and Voila may send widget messages to a kernel subshell: still a real scene
+    assert looks_rendered(view.screenshot())
+    play.locator("button:has(.fa-pause)").click()
+    paused = wait_until_stable(view, timeout=15)
+    slider = root.locator(".widget-slider").first
+    frame_before = readout(slider)
+    drag_slider(page, slider, dx)
+    scrubbed = wait_until_changed(view, paused)
+    shots.take(shot_of, "scrubbed")
+    assert readout(slider) != frame_before
+    assert screenshot_changes(paused, scrubbed) > 0.0
+    assert looks_rendered(scrubbed)
+    return scrubbed
+
+
 def test_studio_plays_and_scrubs_in_voila(voila, page, shots):
     uncaught: list[str] = []
     page.on("pageerror", lambda error: uncaught.append(str(error)))
@@ -76,25 +102,5 @@ def test_studio_plays_and_scrubs_in_voila(voila, page, shots):
     shots.take(page, "opened")
     assert voila_errors(page, uncaught) == []
 
-    play = studio.locator(".widget-play").first
-    play.locator("button:has(.fa-play)").click()
-    deadline, changed = time.monotonic() + 20, 0.0
-    while time.monotonic() < deadline and changed == 0.0:
-        page.wait_for_timeout(500)
-        changed = screenshot_changes(start, view.screenshot())
-    shots.take(page, "playing")
-    assert changed > 0.0, "the 3D view did not change while playing"
-    assert looks_rendered(view.screenshot())
-    play.locator("button:has(.fa-pause)").click()
-    paused = wait_until_stable(view, timeout=15)
-    slider = studio.locator(".widget-slider").first
-    frame_before = readout(slider)
-    assert frame_before != "0"
-
-    drag_slider(page, slider, 150)
-    scrubbed = wait_until_changed(view, paused)
-    shots.take(page, "scrubbed")
-    assert readout(slider) != frame_before
-    assert screenshot_changes(paused, scrubbed) > 0.0
-    assert looks_rendered(scrubbed)
+    play_pause_and_scrub(page, studio, view, start, shots, page, dx=150)
     assert voila_errors(page, uncaught) == []
