@@ -17,8 +17,9 @@ Helpers
 ``open_notebook(page, server, path)``, ``run_all_cells(page)``, ``errors_on_page(page)`` (error
 outputs, stderr tracebacks, ``.kfanim-error`` messages, broken widgets, a kernel that died),
 ``wait_until_stable(locator)``, ``wait_until_changed(locator, before)``,
-``screenshot_changes(before, after)``, and
-``kernel_eval(page, code)`` (ask the notebook's kernel, e.g. where an explorer draws a key).
+``screenshot_changes(before, after)``, ``kernel_eval(page, code)`` (ask the notebook's kernel,
+e.g. where an explorer draws a key), and ``canvas_pixels(locator)``, ``png_pixels(png)``,
+``pixel_mismatch(shown, expected)`` (compare what an ipympl canvas shows with the kernel's figure).
 """
 
 from __future__ import annotations
@@ -262,6 +263,12 @@ class Shots:
         self.paths.append(path)
         return png
 
+    def save(self, png: bytes, name: str) -> None:
+        """Keep a picture made by the test itself (e.g. the kernel's figure) among the shots."""
+        path = self.folder / f"{len(self.paths) + 1:02d}-{name}.png"
+        path.write_bytes(png)
+        self.paths.append(path)
+
 
 @pytest.fixture
 def shots(request, tmp_path, tmp_path_factory):
@@ -458,3 +465,45 @@ def screenshot_changes(before: bytes, after: bytes) -> float:
     if first.shape != second.shape:
         return 1.0
     return float(np.mean(np.any(np.abs(first - second) > 8, axis=-1)))
+
+
+# ipympl draws its picture on the first <canvas> of the canvas div (the second one, on top, holds
+# the zoom rubberband and takes the mouse events). Its size is the figure's, times the page's
+# devicePixelRatio (1 in the ``page`` fixture).
+CANVAS_PNG_JS = """(div) => {
+    const canvas = div.querySelector('canvas');
+    return canvas ? canvas.toDataURL('image/png') : '';
+}"""
+
+
+def png_pixels(png: bytes):
+    """The RGBA pixels of a PNG, as a (height, width, 4) uint8 array."""
+    import numpy as np
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGBA"))
+
+
+def canvas_pixels(locator):
+    """The RGBA pixels an ipympl canvas shows, at the canvas' own resolution.
+
+    ``locator`` is the ``.jupyter-matplotlib-canvas-div`` of the figure. Unlike a screenshot,
+    this is the canvas' backing store: exactly the pixels ipympl composed from the frames the
+    kernel sent, with no scaling, so they can be compared with the kernel's Agg buffer.
+    """
+    import base64
+
+    url = locator.evaluate(CANVAS_PNG_JS)
+    prefix = "data:image/png;base64,"
+    if not url.startswith(prefix):
+        raise AssertionError(f"{locator} holds no canvas with a picture: {url[:80]!r}")
+    return png_pixels(base64.b64decode(url[len(prefix) :]))
+
+
+def pixel_mismatch(shown, expected) -> float:
+    """Fraction of pixels where two RGBA arrays differ in any channel (1.0 if sizes differ)."""
+    import numpy as np
+
+    if shown.shape != expected.shape:
+        return 1.0
+    return float(np.mean(np.any(shown != expected, axis=-1)))
