@@ -287,6 +287,26 @@ class _LocalCurve(_KeyCurve):
             return int(index), float(u)
         return index, u
 
+    def segment_geometry(self, i: int) -> np.ndarray:
+        """The geometry vector ``G = [P_i, h P'_i, P_{i+1}, h P'_{i+1}]`` of segment ``i``.
+
+        In the order of ``hermite_matrix()``'s vector, so that on segment i
+        ``P(t_i + u h) = [u^3, u^2, u, 1] @ hermite_matrix() @ G``, with ``h = t_{i+1} - t_i``.
+        The tangents are dP/dt (the outgoing one at key i, the incoming one at key i + 1);
+        ``h *`` turns them into dP/du (chain rule). Shape ``(4,)`` for scalar values, ``(4, d)``
+        for values of shape ``(n, d)``. ``i`` is a whole number in ``[0, n - 2]``.
+        """
+        segments = self.times.size - 1
+        i = check_integer("i", i, 0)
+        if i >= segments:
+            raise ValueError(
+                f"i must be a segment index in [0, {segments - 1}] ({segments} segments); "
+                f"got i = {i}"
+            )
+        h = self.times[i + 1] - self.times[i]
+        outgoing, incoming = self.outgoing_tangents[i], self.incoming_tangents[i + 1]
+        return np.array([self.values[i], h * outgoing, self.values[i + 1], h * incoming])
+
     def _set_hermite(self, times, values2d, outgoing, incoming) -> None:
         self._set_pieces(times, _hermite_coefficients(times, values2d, outgoing, incoming))
         self.outgoing_tangents = self._values_shape(outgoing)

@@ -38,6 +38,7 @@ __all__ = [
     "ROTATION_TOLERANCE",
     "RigidTransform",
     "TAIT_BRYAN_ORDERS",
+    "angle_between",
     "angle_rate_jacobian",
     "angles_from_matrix",
     "angular_speed",
@@ -71,8 +72,10 @@ __all__ = [
     "rot_y",
     "rot_z",
     "rotation_angle",
+    "rotation_axes",
     "rotation_vector",
     "slerp",
+    "total_angle",
 ]
 
 TAIT_BRYAN_ORDERS = ("xyz", "xzy", "yxz", "yzx", "zxy", "zyx")
@@ -526,6 +529,35 @@ def gimbal_lock_measure(angles: ArrayLike, order: str = "xyz", kind: str = "fixe
     middle = angles[..., 1]
     overlap = np.abs(np.cos(middle) if order[0] == order[2] else np.sin(middle))
     return np.sqrt(np.clip(1.0 - overlap, 0.0, 1.0))
+
+
+def rotation_axes(angles: ArrayLike, order: str = "xyz", kind: str = "fixed") -> np.ndarray:
+    """World-frame unit axes of the three elementary rotations, shape ``(..., 3, 3)``.
+
+    ``axes[..., k, :]`` is the axis that angle ``k`` turns about, at these angles: for fixed
+    angles the world axes themselves; for Euler angles ``R = R_i(a) R_j(b) R_k(c)`` the moving
+    axes at the moment each turn is made, ``[e_i, R_i(a) e_j, R_i(a) R_j(b) e_k]``. These are the
+    columns of ``angle_rate_jacobian`` (rows here). At gimbal lock the first and last coincide:
+    ``angle_between(axes[..., 0, :], axes[..., 2, :])`` is 0 or pi.
+    """
+    return np.swapaxes(angle_rate_jacobian(angles, order, kind), -1, -2)
+
+
+def angle_between(u: ArrayLike, v: ArrayLike, undirected: bool = False) -> np.ndarray:
+    """Angle in [0, pi] between 3-vectors ``u`` and ``v`` (any lengths but 0), broadcast over
+    leading axes; ``undirected=True`` gives the angle between the lines along them, in
+    [0, pi/2] (``min(angle, pi - angle)``).
+
+    ``atan2(|u x v|, u . v)``: accurate near 0 and pi, unlike ``arccos`` of the cosine.
+    """
+    u, v = _as_vectors("u", u, 3), _as_vectors("v", v, 3)
+    _paired_shape(("u", u, 1), ("v", v, 1))
+    for name, vector in (("u", u), ("v", v)):
+        zero = ~np.any(vector != 0.0, axis=-1)
+        if zero.any():
+            raise ValueError(f"{name}{_first_index(zero)} is the zero vector; it has no direction")
+    angle = np.arctan2(np.linalg.norm(np.cross(u, v), axis=-1), np.sum(u * v, axis=-1))
+    return np.minimum(angle, np.pi - angle) if undirected else angle
 
 
 # --------------------------------------------------------------------------------------------
@@ -1100,8 +1132,8 @@ def rotation_angle(R1: ArrayLike, R2: ArrayLike | None = None) -> np.ndarray:
     return np.arctan2(np.linalg.norm(axis, axis=-1), trace - 1.0)
 
 
-def _path_rotations(rotations: ArrayLike, u: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-    """Rotation matrices (n, 3, 3) of a sampled path (matrices or quaternions) and u (n,)."""
+def _path_matrices(rotations: ArrayLike) -> np.ndarray:
+    """Rotation matrices (n, 3, 3) of a sampled path (matrices or quaternions)."""
     arr = as_float_array("rotations", rotations)
     if arr.ndim == 2 and arr.shape[-1] == 4:
         matrices = quat_to_matrix(_unit("rotations", arr))
@@ -1113,6 +1145,12 @@ def _path_rotations(rotations: ArrayLike, u: ArrayLike) -> tuple[np.ndarray, np.
         raise ValueError(
             f"rotations must have shape (n, 3, 3) or (n, 4) (quaternions); got shape {arr.shape}"
         )
+    return matrices
+
+
+def _path_rotations(rotations: ArrayLike, u: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """Rotation matrices (n, 3, 3) of a sampled path (matrices or quaternions) and u (n,)."""
+    matrices = _path_matrices(rotations)
     u = as_float_array("u", u)
     if u.shape != (matrices.shape[0],) or u.size < 2:
         raise ValueError(
@@ -1161,3 +1199,16 @@ def angular_velocity(rotations: ArrayLike, u: ArrayLike) -> np.ndarray:
     matrices, u = _path_rotations(rotations, u)
     steps = rotation_vector(matrices[1:] @ np.swapaxes(matrices[:-1], -1, -2))
     return _at_samples(steps, u)
+
+
+def total_angle(rotations: ArrayLike) -> float:
+    """Total angle turned (radians) along a sampled path: ``sum_i angle(R_i^T R_{i+1})``.
+
+    The sum of the geodesic angles (``rotation_angle``) between successive samples; for a fine
+    sampling, the integral of ``angular_speed`` over u (on uniform u the trapezoid rule of
+    ``angular_speed`` gives exactly this sum). ``rotations``: matrices (n, 3, 3) or quaternions
+    (n, 4), n >= 1; non-rotations are replaced by their nearest rotation (SVD) first. A geodesic
+    path (slerp) turns exactly the angle between its ends; any other path turns more.
+    """
+    matrices = _path_matrices(rotations)
+    return float(rotation_angle(matrices[:-1], matrices[1:]).sum())

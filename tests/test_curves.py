@@ -382,6 +382,46 @@ def test_hermite_matrix_reproduces_the_segment_for_vector_p0_dp0_p1_dp1():
     assert not np.allclose(powers @ slide @ geometry, expected)
 
 
+POWERS_U = np.linspace(0.0, 1.0, 17)
+POWERS = np.stack([POWERS_U**3, POWERS_U**2, POWERS_U, np.ones_like(POWERS_U)], axis=-1)
+
+
+@pytest.mark.parametrize("dim", SHAPES)
+def test_segment_geometry_in_the_matrix_form_matches_scipy_on_non_uniform_times(dim):
+    rng = np.random.default_rng(21)
+    times, values = keys(rng, 6, dim)
+    tangents = rng.normal(size=values.shape)
+    curve = Hermite(times, values, tangents)
+    ref = interpolate.CubicHermiteSpline(times, values, tangents)
+    for i in range(times.size - 1):
+        geometry = curve.segment_geometry(i)
+        assert geometry.shape == (4,) + values.shape[1:]
+        h = times[i + 1] - times[i]
+        assert_allclose(POWERS @ hermite_matrix() @ geometry, ref(times[i] + POWERS_U * h),
+                        atol=1e-12)  # fmt: skip
+
+
+def test_segment_geometry_of_catmull_rom_and_kochanek_bartels():
+    rng = np.random.default_rng(22)
+    times, values = keys(rng, 6, 2)
+    ref = interpolate.CubicHermiteSpline(times, values, independent_fd_tangents(times, values))
+    kb = KochanekBartels(times, values, tension=0.3, continuity=-0.4, bias=0.2)
+    for i in range(times.size - 1):
+        t = times[i] + POWERS_U * (times[i + 1] - times[i])
+        assert_allclose(POWERS @ hermite_matrix() @ CatmullRom(times, values).segment_geometry(i),
+                        ref(t), atol=1e-12)  # fmt: skip
+        # differing tangents: outgoing at key i, incoming at key i + 1
+        assert_allclose(POWERS @ hermite_matrix() @ kb.segment_geometry(i), kb(t), atol=1e-12)
+
+
+@pytest.mark.parametrize("bad", [-1, 5, 1.0, True])
+def test_segment_geometry_rejects_a_bad_index(bad):
+    rng = np.random.default_rng(23)
+    curve = Hermite(*keys(rng, 6), np.zeros(6))
+    with pytest.raises(ValueError, match=r"i must be"):
+        curve.segment_geometry(bad)
+
+
 # ------------------------------------------------------------------------------------------
 # Bezier
 # ------------------------------------------------------------------------------------------

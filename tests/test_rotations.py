@@ -320,6 +320,65 @@ def test_at_pitch_90_roll_and_yaw_make_the_same_motion():
     assert np.linalg.matrix_rank(J, tol=1e-9) == 2
 
 
+def scipy_turn_axes(angles, order, kind, step=1e-5):
+    """Axis k: rotation vector of R(a + step e_k) R(a - step e_k)^-1 (scipy), normalised."""
+    sequence = scipy_sequence(order, kind)
+    axes = []
+    for k in range(3):
+        delta = step * np.eye(3)[k]
+        turn = (
+            Rotation.from_euler(sequence, angles + delta)
+            * Rotation.from_euler(sequence, angles - delta).inv()
+        )
+        vector = turn.as_rotvec()
+        axes.append(vector / np.linalg.norm(vector))
+    return np.array(axes)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("order", ORDERS)
+def test_rotation_axes_match_scipy_finite_differences(order, kind):
+    angles = random_angles(8)[2:]  # extremes (zero, +-pi, near lock) and random triples
+    axes = kf.rotation_axes(angles, order, kind)
+    assert axes.shape == (angles.shape[0], 3, 3)
+    for one, found in zip(angles, axes, strict=True):
+        np.testing.assert_allclose(found, scipy_turn_axes(one, order, kind), atol=1e-8)
+    np.testing.assert_allclose(np.linalg.norm(axes, axis=-1), 1.0, atol=1e-14)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("order", TAIT_BRYAN)
+def test_first_and_last_axes_are_parallel_at_pitch_90(order, kind):
+    rng = np.random.default_rng(RNG_SEED)
+    angles = rng.uniform(-np.pi, np.pi, (6, 3))
+    angles[:3, 1], angles[3:, 1] = np.pi / 2, -np.pi / 2
+    axes = kf.rotation_axes(angles, order, kind)
+    between = kf.angle_between(axes[:, 0], axes[:, 2])
+    np.testing.assert_allclose(np.minimum(between, np.pi - between), 0.0, atol=1e-7)
+    np.testing.assert_allclose(kf.angle_between(axes[:, 0], axes[:, 2], undirected=True), 0.0,
+                               atol=1e-7)  # fmt: skip
+    # away from lock they meet at 90 - |pitch| (closed form: cosine sin(pitch))
+    pitch = np.radians(25.0)
+    axes = kf.rotation_axes([0.4, pitch, -0.7], order, kind)
+    assert kf.angle_between(axes[0], axes[2], undirected=True) == pytest.approx(np.pi / 2 - pitch)
+
+
+def test_angle_between_matches_arccos_and_broadcasts():
+    rng = np.random.default_rng(RNG_SEED)
+    u, v = rng.normal(size=(50, 3)), rng.normal(scale=3.0, size=(50, 3))
+    cosine = np.sum(u * v, axis=1) / np.linalg.norm(u, axis=1) / np.linalg.norm(v, axis=1)
+    np.testing.assert_allclose(kf.angle_between(u, v), np.arccos(cosine), atol=1e-12)
+    np.testing.assert_allclose(kf.angle_between(u, v, undirected=True),
+                               np.arccos(np.abs(cosine)), atol=1e-12)  # fmt: skip
+    assert kf.angle_between(u[0], v).shape == (50,)
+    assert kf.angle_between([1, 0, 0], [-1, 1e-9, 0]) == pytest.approx(np.pi - 1e-9, abs=1e-15)
+    assert kf.angle_between([1, 0, 0], [1, 1e-9, 0]) == pytest.approx(1e-9, rel=1e-6)
+    with pytest.raises(ValueError, match=r"v\[1\] is the zero vector; it has no direction"):
+        kf.angle_between([1, 0, 0], [[1, 0, 0], [0, 0, 0]])
+    with pytest.raises(ValueError, match=r"u must have shape \(3,\) or \(\.\.\., 3\)"):
+        kf.angle_between([1, 0], [1, 0, 0])
+
+
 # rigid transformations ------------------------------------------------------------------------
 
 
@@ -747,6 +806,32 @@ def test_matrix_lerp_turns_at_varying_speed_slerp_at_constant_speed():
     assert lerp_speed.max() > 1.5 * lerp_speed.min()
     # both get there: the area under the speed is the total angle
     assert np.trapezoid(lerp_speed, u) == pytest.approx(2.5, rel=1e-2)
+
+
+def test_total_angle_of_a_slerp_path_is_the_geodesic_angle_between_its_ends():
+    start, end = Rotation.random(2, random_state=RNG_SEED)
+    u = np.linspace(0.0, 1.0, 41)
+    path = Slerp([0.0, 1.0], Rotation.concatenate([start, end]))(u)
+    expected = (start.inv() * end).magnitude()
+    assert kf.total_angle(path.as_matrix()) == pytest.approx(expected, rel=1e-12)
+    quaternions = path.as_quat()[:, [3, 0, 1, 2]]  # scipy is (x, y, z, w); kfanim (w, x, y, z)
+    assert kf.total_angle(quaternions) == pytest.approx(expected, rel=1e-12)
+    assert kf.total_angle(path.as_matrix()[:1]) == 0.0
+
+
+def test_total_angle_is_the_integral_of_angular_speed_and_exceeds_the_geodesic():
+    rng = np.random.default_rng(RNG_SEED)
+    u = np.linspace(0.0, 1.0, 201)
+    wobble = np.column_stack([2.0 * u, np.sin(5.0 * u), u**2]) + rng.normal(size=3)
+    path = Rotation.from_euler("YXZ", wobble).as_matrix()
+    steps = (Rotation.from_matrix(path[:-1]).inv() * Rotation.from_matrix(path[1:])).magnitude()
+    total = kf.total_angle(path)
+    assert total == pytest.approx(steps.sum(), rel=1e-12)
+    assert total == pytest.approx(np.trapezoid(kf.angular_speed(path, u), u), rel=1e-12)
+    ends = (Rotation.from_matrix(path[0]).inv() * Rotation.from_matrix(path[-1])).magnitude()
+    assert total > ends
+    with pytest.raises(ValueError, match=r"rotations must have shape \(n, 3, 3\) or \(n, 4\)"):
+        kf.total_angle(np.eye(3))
 
 
 # the fast trigonometry behind the kernels ----------------------------------------------------

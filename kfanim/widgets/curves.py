@@ -712,12 +712,9 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
 
     # -- drawing ----------------------------------------------------------------------------
     def segment_geometry(self) -> np.ndarray:
-        """``[P_i, h P'_i, h P'_{i+1}, P_{i+1}]`` of the chosen segment (the order of H0..H3)."""
-        i, curve = self.segment, self.curve
-        h = curve.times[i + 1] - curve.times[i]
-        return np.array(
-            [curve.values[i], h * curve.tangents[i], h * curve.tangents[i + 1], curve.values[i + 1]]
-        )
+        """``[P_i, h P'_i, h P'_{i+1}, P_{i+1}]`` of the chosen segment (the order of H0..H3):
+        the core's ``Hermite.segment_geometry`` (``hermite_matrix()`` order) reordered."""
+        return self.curve.segment_geometry(self.segment)[[0, 1, 3, 2]]
 
     def update(self, full: bool = False) -> None:
         """Redraw curve, handles, derivatives, basis dots, bars and the matrix form."""

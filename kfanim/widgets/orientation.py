@@ -761,8 +761,8 @@ class GimbalExplorer(SceneExplorer):
         """Closeness to lock and the two measured signs of it (all from core functions)."""
         angles = self.angles()
         free = float(rotations.gimbal_lock_measure(angles, self.order, kind="euler"))
-        axes = rotations.angle_rate_jacobian(angles, self.order, kind="euler")
-        cosine = abs(float(axes[:, 0] @ axes[:, 2]))
+        axes = rotations.rotation_axes(angles, self.order, kind="euler")
+        between = rotations.angle_between(axes[0], axes[2], undirected=True)
         outer = rotations.euler_angles(angles + [NUDGE, 0.0, 0.0], self.order)
         gaps = [
             float(rotations.rotation_angle(outer, rotations.euler_angles(
@@ -772,7 +772,7 @@ class GimbalExplorer(SceneExplorer):
         return {
             "measure": free,
             "closeness": 1.0 - free,
-            "axes_angle": float(np.degrees(np.arccos(min(cosine, 1.0)))),
+            "axes_angle": float(np.degrees(between)),
             "nudge_gap": float(np.degrees(min(gaps))),
         }
 
@@ -929,11 +929,10 @@ class EulerInterpolationExplorer(_KeysExplorer):
         super()._set_keys()
         samples = np.linspace(0.0, 1.0, SAMPLES)
         start, end = self.keys
-        self.turned = {  # degrees turned in all: the angular speed (core) integrated over u
-            method: float(np.degrees(np.trapezoid(
-                rotations.angular_speed(self.path(method, samples), samples), samples)))
+        self.turned = {  # degrees turned in all (core): the angular speed integrated over u
+            method: float(np.degrees(rotations.total_angle(self.path(method, samples))))
             for _, method in self.METHODS
-        }  # fmt: skip
+        }
         self.between = float(np.degrees(rotations.rotation_angle(
             *rotations.euler_angles(np.stack([start, end]), self.order))))  # fmt: skip
 
