@@ -17,6 +17,7 @@ Controls are in ``explorer.controls`` (name -> ipywidget) and the moving artists
 
 from __future__ import annotations
 
+import functools
 import html
 from contextlib import contextmanager
 
@@ -124,6 +125,34 @@ def _span_range(low: float, high: float, room: float = 0.5):
     low, high = low - room * span, high + room * span
     step = 10.0 ** np.floor(np.log10(span / 100.0))
     return float(np.floor(low / step) * step), float(np.ceil(high / step) * step), float(step)
+
+
+def _callback(method):
+    """A control's callback: ``@guarded``, and skipped while controls are set from code."""
+
+    @functools.wraps(method)
+    def skip_when_quiet(self, change):
+        if self._quiet:
+            return None
+        return method(self, change)
+
+    return guarded(skip_when_quiet)
+
+
+def _empty_line(ax, *fmt, **style):
+    """A line artist without data yet (``update()`` sets it)."""
+    return ax.plot([], [], *fmt, **style)[0]
+
+
+def _key_dots(ax, markersize: float = 7, zorder: float = 6):
+    """The keys as red dots."""
+    return _empty_line(ax, "o", color=COLORS["key"], markersize=markersize, zorder=zorder)
+
+
+def _ring(ax, markersize: float = 12):
+    """A black ring around the chosen key."""
+    style = {"markerfacecolor": "none", "markeredgecolor": "black", "zorder": 6}
+    return _empty_line(ax, "o", markersize=markersize, **style)
 
 
 # -- the common frame ---------------------------------------------------------------------
@@ -300,6 +329,92 @@ class _MouseDrag:
         self._drag = None
 
 
+class _KeyedCurve:
+    """For explorers of key-framed curves ``(self.times, self.values)``: the chosen key
+    ``self.key`` and its controls, dragging a key, and the velocity / acceleration panels.
+
+    ``_key_fields`` names the controls that show the chosen key's entries, as
+    ``(control, array attribute)`` pairs; ``_apply(name=new value, ...)`` validates an edit.
+    """
+
+    _key_fields: tuple = (("value", "values"),)
+
+    def _show_key(self) -> None:
+        """Show the chosen key and its entries on the controls, without their callbacks."""
+        self._show_on("key", self.key)
+        for control, array in self._key_fields:
+            self._show_on(control, float(getattr(self, array)[self.key]))
+
+    @_callback
+    def _on_key(self, change) -> None:
+        self.key = int(change["new"])
+        self._show_key()
+        self.update()
+
+    def _apply(self, **changes) -> None:
+        """Build the curve of the changed state first (the core validates it), then keep the
+        state; ``_state`` names its attributes, ``_curve_for(**state)`` builds the curve."""
+        state = {name: changes.get(name, getattr(self, name)) for name in self._state}
+        curve = self._curve_for(**state)
+        for name, value in state.items():
+            setattr(self, name, value)
+        self.curve = curve
+        self._good_state()
+        self.update()
+
+    def _edited(self, array: str, value: float) -> np.ndarray:
+        """A copy of ``self.<array>`` with the chosen key's entry set to ``value``."""
+        edited = getattr(self, array).copy()
+        edited[self.key] = float(value)
+        return edited
+
+    def _move_key(self, index: int, t: float, value: float) -> None:
+        """Move key ``index`` to ``(t, value)``; the core's message says why it cannot."""
+        times, values = self.times.copy(), self.values.copy()
+        times[index], values[index] = t, value
+        try:
+            self._apply(times=times, values=values)
+        except ValueError as error:
+            raise ValueError(f"key {index} cannot move to t = {t:.2f}: {error}") from error
+
+    def _derivative_panels(self, ax, vel_spec, acc_spec) -> tuple:
+        """Velocity and acceleration axes under ``ax`` (same time axis), with key lines."""
+        fig = self.figure
+        vel = plot.style_axes(fig.add_subplot(vel_spec, sharex=ax), None, None, "velocity")
+        acc = plot.style_axes(fig.add_subplot(acc_spec, sharex=ax), None, "time t", "acceleration")
+        vel.tick_params(labelbottom=False)
+        self.vel = plot.DerivativeAxes(vel, key_times=self.times)
+        self.acc = plot.DerivativeAxes(acc, colors=(COLORS["acceleration"],), key_times=self.times)
+        return vel, acc
+
+    def _set_derivatives(self) -> None:
+        """Sample ``self.curve``'s first and second derivatives into the two panels."""
+        samples = plot.PiecewiseSamples(self.times, SAMPLES)
+        for order, panel in enumerate((self.vel, self.acc), start=1):
+            derivative = self.curve.derivative(samples.times, order)
+            panel.set_data(samples.gapped_times, samples.gapped(derivative))
+            panel.keys.set_times(self.times)
+
+
+class _ControlPoints:
+    """For explorers of a curve on control points ``self.points`` (n, 2) in
+    ``self.axes["curve"]``: the mouse drags a point; ``_curve_on(points)`` builds the curve."""
+
+    def _curve_on(self, points: np.ndarray):  # pragma: no cover - each explorer has one
+        raise NotImplementedError
+
+    def _handles(self) -> list:
+        return [("point", self.axes["curve"], self.points)]
+
+    def _dragged(self, kind: str, index: int, x: float, y: float) -> None:
+        points = self.points.copy()
+        points[index] = (x, y)
+        self.curve = self._curve_on(points)
+        self.points = points
+        self._good_state()
+        self.update()
+
+
 # =========================================================================================
 # 02: linear interpolation in 1D and 2D
 # =========================================================================================
@@ -378,10 +493,10 @@ class LinearExplorer(_FigureExplorer):
         self.vel2.fit(x=times)
         a = self.artists
         a["span"] = plot.axes_span(ax1)
-        a["segment1"] = ax1.plot([], [], color=COLORS["segment"], linewidth=4, alpha=0.7)[0]
-        a["segment2"] = ax2.plot([], [], color=COLORS["segment"], linewidth=4, alpha=0.7)[0]
-        a["point1"] = ax1.plot([], [], "o", color=COLORS["segment"], markersize=8, zorder=6)[0]
-        a["point2"] = ax2.plot([], [], "o", color=COLORS["segment"], markersize=8, zorder=6)[0]
+        a["segment1"] = _empty_line(ax1, color=COLORS["segment"], linewidth=4, alpha=0.7)
+        a["segment2"] = _empty_line(ax2, color=COLORS["segment"], linewidth=4, alpha=0.7)
+        a["point1"] = _empty_line(ax1, "o", color=COLORS["segment"], markersize=8, zorder=6)
+        a["point2"] = _empty_line(ax2, "o", color=COLORS["segment"], markersize=8, zorder=6)
         a["label"] = self._caption_text(ax1, fontsize=8)
         self.axes = {"1d": ax1, "2d": ax2, "velocity1": vel1, "velocity2": vel2}
         return [
@@ -394,10 +509,8 @@ class LinearExplorer(_FigureExplorer):
             self.vel2.cursor,
         ]
 
-    @guarded
+    @_callback
     def _on_time(self, change) -> None:
-        if self._quiet:
-            return
         self.t = float(change["new"])
         self.update()
 
@@ -459,7 +572,7 @@ def linear_explorer(
 _TERM_LABELS = ("$P_0H_0$", "$hP_0'H_1$", "$hP_1'H_2$", "$P_1H_3$", "$P(u)$")
 
 
-class HermiteExplorer(_MouseDrag, _FigureExplorer):
+class HermiteExplorer(_KeyedCurve, _MouseDrag, _FigureExplorer):
     """Cubic Hermite interpolation: keys and tangents by slider and by mouse.
 
     Top left the curve with its keys (red) and tangent handles (green, at the ends of each
@@ -471,6 +584,7 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
     """
 
     figsize = (7.8, 5.2)
+    _key_fields = (("value", "values"), ("tangent", "tangents"))
 
     def __init__(
         self, times, values, tangents, segment: int = 1, u: float = 0.4, tangent_scale: float = 1.0
@@ -518,29 +632,21 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
             None,
             "P(t)",
         )
-        vel = plot.style_axes(fig.add_subplot(grid[1, 0], sharex=ax), None, None, "velocity")
-        acc = plot.style_axes(
-            fig.add_subplot(grid[2, 0], sharex=ax), None, "time t", "acceleration"
-        )
+        vel, acc = self._derivative_panels(ax, grid[1, 0], grid[2, 0])
         basis_ax = plot.style_axes(fig.add_subplot(grid[0, 1]), "basis $H_i(u)$", "u", None)
         bars = plot.style_axes(fig.add_subplot(grid[1:, 1]), "weighted sum at u", None, None)
-        vel.tick_params(labelbottom=False)
         a = self.artists
         a["span"] = plot.axes_span(ax)
-        a["curve"] = ax.plot([], [], color=COLORS["curve"], zorder=3)[0]
-        a["segment"] = ax.plot(
-            [], [], color=COLORS["segment"], linewidth=3.5, alpha=0.55, zorder=3.5
-        )[0]
-        a["tangent_lines"] = ax.plot([], [], color=COLORS["tangent"], linewidth=1.2, zorder=4)[0]
-        a["handles"] = ax.plot([], [], "s", color=COLORS["handle"], markersize=6, zorder=5)[0]
-        a["keys"] = ax.plot([], [], "o", color=COLORS["key"], markersize=7, zorder=6)[0]
-        a["selected"] = ax.plot(
-            [], [], "o", markerfacecolor="none", markeredgecolor="black", markersize=12, zorder=6
-        )[0]
-        a["point"] = ax.plot([], [], "o", color=COLORS["segment"], markersize=7, zorder=7)[0]
+        a["curve"] = _empty_line(ax, color=COLORS["curve"], zorder=3)
+        a["segment"] = _empty_line(
+            ax, color=COLORS["segment"], linewidth=3.5, alpha=0.55, zorder=3.5
+        )
+        a["tangent_lines"] = _empty_line(ax, color=COLORS["tangent"], linewidth=1.2, zorder=4)
+        a["handles"] = _empty_line(ax, "s", color=COLORS["handle"], markersize=6, zorder=5)
+        a["keys"] = _key_dots(ax)
+        a["selected"] = _ring(ax)
+        a["point"] = _empty_line(ax, "o", color=COLORS["segment"], markersize=7, zorder=7)
         a["label"] = self._caption_text(ax)
-        self.vel = plot.DerivativeAxes(vel, key_times=self.times)
-        self.acc = plot.DerivativeAxes(acc, colors=(COLORS["acceleration"],), key_times=self.times)
         # the basis functions do not move; the cursor and the four dots do
         u = np.linspace(0.0, 1.0, 201)
         basis = curves.hermite_basis(u)
@@ -605,64 +711,30 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
         return [_row([left, right, self.matrix])]
 
     # -- state changes ----------------------------------------------------------------------
-    def _apply(self, times=None, values=None, tangents=None, scale=None) -> None:
-        """Build the new curve first (the core validates), then keep the new state."""
-        times = self.times if times is None else times
-        values = self.values if values is None else values
-        tangents = self.tangents if tangents is None else tangents
-        scale = self.scale if scale is None else scale
-        curve = curves.Hermite(times, values, scale * tangents)
-        self.times, self.values, self.tangents, self.scale = times, values, tangents, scale
-        self.curve = curve
-        self._good_state()
-        self.update()
+    _state = ("times", "values", "tangents", "scale")
 
-    def _show_key(self) -> None:
-        self._show_on("key", self.key)
-        self._show_on("value", float(self.values[self.key]))
-        self._show_on("tangent", float(self.tangents[self.key]))
+    def _curve_for(self, times, values, tangents, scale):
+        return curves.Hermite(times, values, scale * tangents)
 
-    @guarded
-    def _on_key(self, change) -> None:
-        if self._quiet:
-            return
-        self.key = int(change["new"])
-        self._show_key()
-        self.update()
-
-    @guarded
+    @_callback
     def _on_value(self, change) -> None:
-        if self._quiet:
-            return
-        values = self.values.copy()
-        values[self.key] = float(change["new"])
-        self._apply(values=values)
+        self._apply(values=self._edited("values", change["new"]))
 
-    @guarded
+    @_callback
     def _on_tangent(self, change) -> None:
-        if self._quiet:
-            return
-        tangents = self.tangents.copy()
-        tangents[self.key] = float(change["new"])
-        self._apply(tangents=tangents)
+        self._apply(tangents=self._edited("tangents", change["new"]))
 
-    @guarded
+    @_callback
     def _on_scale(self, change) -> None:
-        if self._quiet:
-            return
         self._apply(scale=float(change["new"]))
 
-    @guarded
+    @_callback
     def _on_segment(self, change) -> None:
-        if self._quiet:
-            return
         self.segment = int(change["new"])
         self.update()
 
-    @guarded
+    @_callback
     def _on_u(self, change) -> None:
-        if self._quiet:
-            return
         self.u = float(change["new"])
         self.update()
 
@@ -686,12 +758,7 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
     def _dragged(self, kind: str, index: int, x: float, y: float) -> None:
         i = index % self.times.size
         if kind == "key":
-            times, values = self.times.copy(), self.values.copy()
-            times[i], values[i] = x, y
-            try:
-                self._apply(times=times, values=values)
-            except ValueError as error:
-                raise ValueError(f"key {i} cannot move to t = {x:.2f}: {error}") from error
+            self._move_key(i, x, y)
         else:
             ax = self.axes["curve"]
             dx_pixels = abs(
@@ -736,13 +803,9 @@ class HermiteExplorer(_MouseDrag, _FigureExplorer):
         a["handles"].set_data(handles[:, 0], handles[:, 1])
         value = float(curve(t))
         a["point"].set_data([t], [value])
-        samples = plot.PiecewiseSamples(times, SAMPLES)
-        gapped_t = samples.gapped_times
-        self.vel.set_data(gapped_t, samples.gapped(curve.derivative(samples.times, 1)))
-        self.acc.set_data(gapped_t, samples.gapped(curve.derivative(samples.times, 2)))
-        for panel in (self.vel, self.acc):
-            panel.keys.set_times(times)
-            panel.set_cursor(t)
+        self._set_derivatives()
+        self.vel.set_cursor(t)
+        self.acc.set_cursor(t)
         basis = curves.hermite_basis(u)
         a["u_cursor"].set_xdata([u, u])
         a["basis_dots"].set_offsets(np.column_stack([np.full(4, u), basis]))
@@ -843,7 +906,7 @@ def hermite_explorer(
 # =========================================================================================
 
 
-class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
+class CatmullRomExplorer(_KeyedCurve, _MouseDrag, _FigureExplorer):
     """Catmull-Rom tangents by finite differences, uniform or not, and Kochanek-Bartels.
 
     Arrows: the outgoing tangent after each key and the incoming one before it (equal, so one
@@ -854,6 +917,7 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
     """
 
     figsize = (7.4, 5.0)
+    _key_fields = (("time", "times"),)
 
     def __init__(self, times, values, key: int = 2):
         super().__init__()
@@ -893,38 +957,33 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
         ax = plot.style_axes(
             fig.add_subplot(grid[0]), "Catmull-Rom / Kochanek-Bartels", None, "P(t)"
         )
-        vel = plot.style_axes(fig.add_subplot(grid[1], sharex=ax), None, None, "velocity")
-        acc = plot.style_axes(fig.add_subplot(grid[2], sharex=ax), None, "time t", "acceleration")
-        vel.tick_params(labelbottom=False)
+        vel, acc = self._derivative_panels(ax, grid[1], grid[2])
         ax.tick_params(labelbottom=False)
         a = self.artists
         n = self.times.size
-        a["uniform"] = ax.plot(
-            [],
-            [],
+        a["uniform"] = _empty_line(
+            ax,
             color=COLORS["reference"],
             linestyle=":",
             linewidth=1.4,
             label="Catmull-Rom, uniform times",
-        )[0]
-        a["reference"] = ax.plot(
-            [],
-            [],
+        )
+        a["reference"] = _empty_line(
+            ax,
             color=COLORS["reference"],
             linestyle="--",
             linewidth=1.2,
             label="Catmull-Rom (t = c = b = 0)",
-        )[0]
-        a["chords"] = ax.plot(
-            [],
-            [],
+        )
+        a["chords"] = _empty_line(
+            ax,
             color=COLORS["tangent"],
             linestyle="--",
             linewidth=0.7,
             alpha=0.7,
             label="chord $P_{i-1}P_{i+1}$",
-        )[0]
-        a["curve"] = ax.plot([], [], color=COLORS["curve"], zorder=3, label="curve")[0]
+        )
+        a["curve"] = _empty_line(ax, color=COLORS["curve"], zorder=3, label="curve")
         quiver = {
             "angles": "xy",
             "scale_units": "xy",
@@ -937,10 +996,8 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
         zeros = np.zeros(n - 1)
         a["outgoing"] = ax.quiver(zeros, zeros, zeros, zeros, color=COLORS["tangent"], **quiver)
         a["incoming"] = ax.quiver(zeros, zeros, zeros, zeros, color="#66bb6a", **quiver)
-        a["keys"] = ax.plot([], [], "o", color=COLORS["key"], markersize=7, zorder=6)[0]
-        a["selected"] = ax.plot(
-            [], [], "o", markerfacecolor="none", markeredgecolor="black", markersize=12, zorder=6
-        )[0]
+        a["keys"] = _key_dots(ax)
+        a["selected"] = _ring(ax)
         a["label"] = self._caption_text(ax)
         fig.legend(
             handles=[a["curve"], a["chords"], a["reference"], a["uniform"]],
@@ -950,8 +1007,6 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
             fontsize=6.5,
             frameon=False,
         )
-        self.vel = plot.DerivativeAxes(vel, key_times=self.times)
-        self.acc = plot.DerivativeAxes(acc, colors=(COLORS["acceleration"],), key_times=self.times)
         for panel in (self.vel, self.acc):
             panel.cursor.set_visible(False)
         self.axes = {"curve": ax, "velocity": vel, "acceleration": acc}
@@ -997,46 +1052,25 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
         ]
 
     # -- state ------------------------------------------------------------------------------
-    def _apply(self, times=None, values=None) -> None:
-        times = self.times if times is None else times
-        values = self.values if values is None else values
-        curve = curves.KochanekBartels(times, values, self.tension, self.continuity, self.bias)
-        self.times, self.values, self.curve = times, values, curve
-        self._good_state()
-        self.update()
+    _state = ("times", "values", "tension", "continuity", "bias")
 
-    @guarded
-    def _on_key(self, change) -> None:
-        if self._quiet:
-            return
-        self.key = int(change["new"])
-        self._show_on("time", float(self.times[self.key]))
-        self.update()
+    def _curve_for(self, times, values, tension, continuity, bias):
+        return curves.KochanekBartels(times, values, tension, continuity, bias)
 
-    @guarded
+    @_callback
     def _on_time(self, change) -> None:
-        if self._quiet:
-            return
-        times = self.times.copy()
-        times[self.key] = float(change["new"])
-        self._apply(times=times)
+        self._apply(times=self._edited("times", change["new"]))
 
     @guarded
     def _on_uniform(self, button) -> None:
         self._apply(times=self.uniform_times.copy())
-        self._show_on("time", float(self.times[self.key]))
+        self._show_key()
 
-    @guarded
+    @_callback
     def _on_tcb(self, change) -> None:
-        if self._quiet:
-            return
-        tension, continuity, bias = (
-            float(self.controls[name].value) for name in ("tension", "continuity", "bias")
+        self._apply(
+            **{name: float(self.controls[name].value) for name in ("tension", "continuity", "bias")}
         )
-        curve = curves.KochanekBartels(self.times, self.values, tension, continuity, bias)
-        self.tension, self.continuity, self.bias, self.curve = tension, continuity, bias, curve
-        self._good_state()
-        self.update()
 
     # -- mouse ------------------------------------------------------------------------------
     def _handles(self) -> list:
@@ -1045,18 +1079,12 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
     def _picked(self, kind: str, index: int) -> None:
         if 1 <= index <= self.times.size - 2:
             self.key = index
-            self._show_on("key", index)
-            self._show_on("time", float(self.times[index]))
+            self._show_key()
 
     def _dragged(self, kind: str, index: int, x: float, y: float) -> None:
-        times, values = self.times.copy(), self.values.copy()
-        times[index], values[index] = x, y
-        try:
-            self._apply(times=times, values=values)
-        except ValueError as error:
-            raise ValueError(f"key {index} cannot move to t = {x:.2f}: {error}") from error
+        self._move_key(index, x, y)
         if index == self.key:
-            self._show_on("time", float(self.times[index]))
+            self._show_key()
 
     # -- drawing ----------------------------------------------------------------------------
     def caption(self) -> str:
@@ -1104,11 +1132,7 @@ class CatmullRomExplorer(_MouseDrag, _FigureExplorer):
         text = html.escape(self.caption()).replace(chr(10), "<br>")
         text = text.replace(f"$P&#x27;_{{{self.key}}}$", f"P&#x27;<sub>{self.key}</sub>")
         self.readout.value = f"<div style='font-family:monospace;font-size:12px'>{text}</div>"
-        samples = plot.PiecewiseSamples(times, SAMPLES)
-        self.vel.set_data(samples.gapped_times, samples.gapped(curve.derivative(samples.times)))
-        self.acc.set_data(samples.gapped_times, samples.gapped(curve.derivative(samples.times, 2)))
-        self.vel.keys.set_times(times)
-        self.acc.keys.set_times(times)
+        self._set_derivatives()
         ax = self.axes["curve"]
         ends = np.concatenate([times[:-1] + r, times[1:] - r])
         tips = np.concatenate([values[:-1] + r * outgoing[:-1], values[1:] - r * incoming[1:]])
@@ -1220,16 +1244,11 @@ class PolynomialExplorer(_FigureExplorer):
             label="$f(x) = 1/(1+25x^2)$",
         )
         a = self.artists
-        a["catmull_rom"] = ax.plot(
-            [],
-            [],
-            color=COLORS["tangent"],
-            linestyle="--",
-            linewidth=1.2,
-            label="Catmull-Rom (local)",
-        )[0]
-        a["curve"] = ax.plot([], [], color=COLORS["curve"], label="polynomial (global)")[0]
-        a["keys"] = ax.plot([], [], "o", color=COLORS["key"], markersize=5, zorder=6)[0]
+        a["catmull_rom"] = _empty_line(
+            ax, color=COLORS["tangent"], linestyle="--", linewidth=1.2, label="Catmull-Rom (local)"
+        )
+        a["curve"] = _empty_line(ax, color=COLORS["curve"], label="polynomial (global)")
+        a["keys"] = _empty_line(ax, "o", color=COLORS["key"], markersize=5, zorder=6)
         a["label"] = self._caption_text(ax, 0.5, 0.97, ha="center", fontsize=8)
         ax.legend(loc="lower center", ncols=3)
         ax.set_xlim(*plot.padded_limits(*self.interval, 0.03))
@@ -1260,10 +1279,8 @@ class PolynomialExplorer(_FigureExplorer):
     def captions(self) -> list:
         return [(self.artists["label"], self.caption())]
 
-    @guarded
+    @_callback
     def _on_change(self, change) -> None:
-        if self._quiet:
-            return
         self.count = int(self.controls["count"].value)
         self.spacing = str(self.controls["spacing"].value)
         self._set_keys()
@@ -1293,7 +1310,7 @@ def polynomial_explorer(
     return PolynomialExplorer(count, max_count, spacing)
 
 
-class BezierExplorer(_MouseDrag, _FigureExplorer):
+class BezierExplorer(_ControlPoints, _MouseDrag, _FigureExplorer):
     """A Bezier curve with de Casteljau's construction drawn level by level at a u slider.
 
     Level 0 is the control polygon (drag its points with the mouse); level r joins the points
@@ -1345,25 +1362,22 @@ class BezierExplorer(_MouseDrag, _FigureExplorer):
             fig.add_subplot(grid[1, 1], sharex=basis), None, "u", "velocity dP/du"
         )
         a = self.artists
-        a["curve"] = ax.plot([], [], color=COLORS["curve"], linewidth=2.0, zorder=3)[0]
+        a["curve"] = _empty_line(ax, color=COLORS["curve"], linewidth=2.0, zorder=3)
         a["levels"] = []
         for k in range(degree):
             color = LEVEL_COLORS[k % len(LEVEL_COLORS)]
             style = {"markersize": 7 if k == 0 else 4.5, "linewidth": 1.3 if k == 0 else 1.0}
             a["levels"].append(
-                ax.plot(
-                    [],
-                    [],
+                _empty_line(
+                    ax,
                     "o-",
                     color=color,
                     zorder=4 + 0.1 * k,
                     label="control polygon" if k == 0 else f"level {k}",
                     **style,
-                )[0]
+                )
             )
-        a["point"] = ax.plot(
-            [], [], "o", color=COLORS["key"], markersize=8, zorder=6, label="P(u)"
-        )[0]
+        a["point"] = _empty_line(ax, "o", color=COLORS["key"], markersize=8, zorder=6, label="P(u)")
         a["label"] = self._caption_text(ax, 0.01, 0.99)
         ax.legend(loc="lower right", fontsize=6.5)
         self._fit_plane(ax)
@@ -1399,10 +1413,8 @@ class BezierExplorer(_MouseDrag, _FigureExplorer):
         xy = np.vstack([self.points, self.curve(self.grid)])
         return plot.fit_limits(ax, x=xy[:, 0], y=xy[:, 1], margin=0.1)
 
-    @guarded
+    @_callback
     def _on_u(self, change) -> None:
-        if self._quiet:
-            return
         self.u = float(change["new"])
         self.update()
 
@@ -1416,16 +1428,8 @@ class BezierExplorer(_MouseDrag, _FigureExplorer):
     def captions(self) -> list:
         return [(self.artists["label"], self.caption())]
 
-    def _handles(self) -> list:
-        return [("point", self.axes["curve"], self.points)]
-
-    def _dragged(self, kind: str, index: int, x: float, y: float) -> None:
-        points = self.points.copy()
-        points[index] = (x, y)
-        self.curve = curves.Bezier(points)
-        self.points = points
-        self._good_state()
-        self.update()
+    def _curve_on(self, points: np.ndarray):
+        return curves.Bezier(points)
 
     def update(self, full: bool = False) -> None:
         """Redraw the curve, every level of de Casteljau at u, the weights and the velocity."""
@@ -1458,7 +1462,7 @@ def bezier_explorer(
     return BezierExplorer(points, u)
 
 
-class BSplineExplorer(_MouseDrag, _FigureExplorer):
+class BSplineExplorer(_ControlPoints, _MouseDrag, _FigureExplorer):
     """A B-spline curve with degree and knot controls, its basis functions and derivatives.
 
     Default knots are clamped and uniform (the core's default); "move a knot" lets a slider move
@@ -1539,33 +1543,30 @@ class BSplineExplorer(_MouseDrag, _FigureExplorer):
         vel.tick_params(labelbottom=False)
         a = self.artists
         count = self.points.shape[0]
-        a["polygon"] = ax.plot(
-            [],
-            [],
+        a["polygon"] = _empty_line(
+            ax,
             "o-",
             color=COLORS["polygon"],
             linewidth=1.0,
             markersize=7,
             zorder=4,
             label="control points",
-        )[0]
-        a["curve"] = ax.plot([], [], color=COLORS["curve"], linewidth=2.0, zorder=3, label="curve")[
-            0
-        ]
-        a["knot_points"] = ax.plot(
-            [], [], "D", color="black", markersize=4, zorder=5, label="P(knot)"
-        )[0]
+        )
+        a["curve"] = _empty_line(ax, color=COLORS["curve"], linewidth=2.0, zorder=3, label="curve")
+        a["knot_points"] = _empty_line(
+            ax, "D", color="black", markersize=4, zorder=5, label="P(knot)"
+        )
         ax.legend(loc="lower right", fontsize=6.5)
         a["basis"] = [
-            basis.plot([], [], linewidth=1.2, color=plot.basis_color(i, count))[0]
+            _empty_line(basis, linewidth=1.2, color=plot.basis_color(i, count))
             for i in range(count)
         ]
-        a["knot_marks"] = basis.plot(
-            [], [], "^", color="black", markersize=5, zorder=5, clip_on=False
-        )[0]
-        a["moved_knot"] = basis.plot(
-            [], [], "^", color=COLORS["key"], markersize=8, zorder=6, clip_on=False
-        )[0]
+        a["knot_marks"] = _empty_line(
+            basis, "^", color="black", markersize=5, zorder=5, clip_on=False
+        )
+        a["moved_knot"] = _empty_line(
+            basis, "^", color=COLORS["key"], markersize=8, zorder=6, clip_on=False
+        )
         a["knot_lines"] = plot.KeyLines(basis, [])
         basis.set_ylim(-0.06, 1.08)
         self.vel = plot.DerivativeAxes(
@@ -1606,10 +1607,8 @@ class BSplineExplorer(_MouseDrag, _FigureExplorer):
         return [_row([widgets.VBox([degree, mode, knot]), self.readout])]
 
     # -- state ------------------------------------------------------------------------------
-    @guarded
+    @_callback
     def _on_change(self, change) -> None:
-        if self._quiet:
-            return
         degree = int(self.controls["degree"].value)
         mode = str(self.controls["mode"].value)
         value = float(self.controls["knot"].value)
@@ -1622,16 +1621,8 @@ class BSplineExplorer(_MouseDrag, _FigureExplorer):
         self._good_state()
         self.update()
 
-    def _handles(self) -> list:
-        return [("point", self.axes["curve"], self.points)]
-
-    def _dragged(self, kind: str, index: int, x: float, y: float) -> None:
-        points = self.points.copy()
-        points[index] = (x, y)
-        self.curve = curves.BSpline(points, self.degree, self.curve.knots)
-        self.points = points
-        self._good_state()
-        self.update()
+    def _curve_on(self, points: np.ndarray):
+        return curves.BSpline(points, self.degree, self.curve.knots)
 
     # -- drawing ----------------------------------------------------------------------------
     def update(self, full: bool = False) -> None:
@@ -1710,7 +1701,7 @@ def bspline_explorer(
     return BSplineExplorer(points, degree)
 
 
-class LocalGlobalExplorer(_FigureExplorer):
+class LocalGlobalExplorer(_KeyedCurve, _FigureExplorer):
     """Move one key and see which part of each curve changes: local versus global methods.
 
     The same keys feed Catmull-Rom and the interpolating polynomial (curves through the keys)
@@ -1826,21 +1817,13 @@ class LocalGlobalExplorer(_FigureExplorer):
             ax.plot(old["x"], old["y"], color=COLORS["old"], linestyle="--", linewidth=1.2)
             vel.plot(old["vx"], old["vy"], color=COLORS["old"], linestyle="--", linewidth=1.0)
             band = plot.axes_span(ax)
-            line = ax.plot([], [], color=COLORS["curve"], zorder=3)[0]
+            line = _empty_line(ax, color=COLORS["curve"], zorder=3)
             if parametric:
-                polygon = ax.plot([], [], color=COLORS["polygon"], linewidth=0.7, zorder=2)[0]
+                polygon = _empty_line(ax, color=COLORS["polygon"], linewidth=0.7, zorder=2)
                 moving.append(polygon)
                 a[f"{name}_polygon"] = polygon
-            keys = ax.plot([], [], "o", color=COLORS["key"], markersize=4.5, zorder=5)[0]
-            ring = ax.plot(
-                [],
-                [],
-                "o",
-                markerfacecolor="none",
-                markeredgecolor="black",
-                markersize=10,
-                zorder=6,
-            )[0]
+            keys = _key_dots(ax, markersize=4.5, zorder=5)
+            ring = _ring(ax, markersize=10)
             label = self._caption_text(ax, 0.02, 0.97, fontsize=7)
             panel = plot.DerivativeAxes(
                 vel,
@@ -1875,27 +1858,15 @@ class LocalGlobalExplorer(_FigureExplorer):
         self._control("value", value, self._on_value)
         return [_row([key, value, reset]), self.readout]
 
-    @guarded
-    def _on_key(self, change) -> None:
-        if self._quiet:
-            return
-        self.key = int(change["new"])
-        self._show_on("value", float(self.values[self.key]))
-        self.update()
-
-    @guarded
+    @_callback
     def _on_value(self, change) -> None:
-        if self._quiet:
-            return
-        values = self.values.copy()
-        values[self.key] = float(change["new"])
-        self.values = values
+        self.values = self._edited("values", change["new"])
         self.update()
 
     @guarded
     def _on_reset(self, button) -> None:
         self.values = self.original.copy()
-        self._show_on("value", float(self.values[self.key]))
+        self._show_key()
         self.update()
 
     def update(self, full: bool = False) -> None:
@@ -2134,9 +2105,9 @@ class AvarsExplorer(_FigureExplorer):
             ax.set_ylabel(AVAR_LABELS[name], fontsize=7)
             times, values, _ = self.keys[name]
             ax.plot(times, values, "o", color=COLORS["key"], markersize=4, zorder=5)
-            line = ax.plot([], [], color=COLORS["curve"], linewidth=1.3)[0]
+            line = _empty_line(ax, color=COLORS["curve"], linewidth=1.3)
             cursor = ax.axvline(self.t, color=COLORS["cursor"], linewidth=1.0)
-            dot = ax.plot([], [], "o", color=COLORS["segment"], markersize=5, zorder=6)[0]
+            dot = _empty_line(ax, "o", color=COLORS["segment"], markersize=5, zorder=6)
             ax.set_xlim(*plot.padded_limits(self.start, self.end, 0.02))
             if row < 3:
                 ax.tick_params(labelbottom=False)
@@ -2186,23 +2157,17 @@ class AvarsExplorer(_FigureExplorer):
         return [_row([play, time, method]), self.readout]
 
     # -- callbacks --------------------------------------------------------------------------
-    @guarded
+    @_callback
     def _on_time(self, change) -> None:
-        if self._quiet:
-            return
         self.t = float(change["new"])
         self.update()
 
-    @guarded
+    @_callback
     def _on_play(self, change) -> None:
-        if self._quiet:
-            return
         self.controls["t"].value = self.start + int(change["new"]) / self.fps
 
-    @guarded
+    @_callback
     def _on_interpolation(self, change) -> None:
-        if self._quiet:
-            return
         self.interpolation = str(change["new"])
         self.curves = self._make_curves()
         full = self._draw_curves()
