@@ -390,9 +390,10 @@ class _KeyedCurve:
     def _set_derivatives(self) -> None:
         """Sample ``self.curve``'s first and second derivatives into the two panels."""
         samples = plot.PiecewiseSamples(self.times, SAMPLES)
+        gapped_times = samples.gapped_times
         for order, panel in enumerate((self.vel, self.acc), start=1):
             derivative = self.curve.derivative(samples.times, order)
-            panel.set_data(samples.gapped_times, samples.gapped(derivative))
+            panel.set_data(gapped_times, samples.gapped(derivative))
             panel.keys.set_times(self.times)
 
 
