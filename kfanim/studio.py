@@ -40,8 +40,8 @@ from .keyframes import (
 )
 from .mesh import Mesh, default_mesh, load_mesh
 from .render import follow_camera, frame_motion, render_animation
-from .widgets._base import Explorer, guarded
-from .widgets.application import FramePlayer, in_scene_thread
+from .widgets._base import Explorer, guarded, in_scene_thread
+from .widgets.application import FramePlayer
 
 __all__ = [
     "Studio",

@@ -11,10 +11,12 @@ import base64
 import functools
 import html
 import io
+from collections.abc import Callable
+from types import MethodType
 
 import ipywidgets as widgets
 
-__all__ = ["Explorer", "guarded"]
+__all__ = ["Explorer", "guarded", "in_scene_thread"]
 
 
 def guarded(method):
@@ -30,6 +32,29 @@ def guarded(method):
         return result
 
     return wrapper
+
+
+def in_scene_thread(method: Callable) -> Callable:
+    """Decorator for widget callbacks that edit ``self.viewer``'s scene (points, camera, render).
+
+    ipykernel 7 may run a widget callback in a subshell thread, while OpenGL belongs to the
+    thread that made the viewer: there the whole callback is handed to that thread's event loop
+    (``Viewer.defer``). A method without arguments reads the latest state when it runs, so a
+    burst of calls waiting for the loop costs one run; a method with arguments (an event) runs
+    once per call. Put it above ``@guarded``, so the deferred run is guarded too.
+    """
+
+    @functools.wraps(method)
+    def callback(self, *args):
+        if args:
+            job = functools.partial(callback, self, *args)
+        else:
+            job = MethodType(callback, self)  # equal on every call: coalesced
+        if self.viewer.defer(job, coalesce=not args):
+            return None
+        return method(self, *args)
+
+    return callback
 
 
 class Explorer:

@@ -15,7 +15,6 @@ worked solution.
 
 from __future__ import annotations
 
-import functools
 import html
 import inspect
 import json
@@ -23,12 +22,11 @@ import tempfile
 import textwrap
 from collections.abc import Callable, Mapping
 from pathlib import Path
-from types import MethodType
 
 import ipywidgets as widgets
 import numpy as np
 
-from ._base import Explorer, guarded
+from ._base import Explorer, guarded, in_scene_thread
 
 __all__ = [
     "CheckResult",
@@ -579,29 +577,6 @@ KEY_BINDINGS = {
 
 
 # -- shared with the studio: callbacks that edit the 3D scene, the Play button ---------------
-def in_scene_thread(method: Callable) -> Callable:
-    """Decorator for widget callbacks that edit ``self.viewer``'s scene (points, camera, render).
-
-    ipykernel 7 may run a widget callback in a subshell thread, while OpenGL belongs to the
-    thread that made the viewer: there the whole callback is handed to that thread's event loop
-    (``Viewer.defer``). A method without arguments reads the latest state when it runs, so a
-    burst of calls waiting for the loop costs one run; a method with arguments (an event) runs
-    once per call. Put it above ``@guarded``, so the deferred run is guarded too.
-    """
-
-    @functools.wraps(method)
-    def callback(self, *args):
-        if args:
-            job = functools.partial(callback, self, *args)
-        else:
-            job = MethodType(callback, self)  # equal on every call: coalesced
-        if self.viewer.defer(job, coalesce=not args):
-            return None
-        return method(self, *args)
-
-    return callback
-
-
 class FramePlayer:
     """Mixin: a Play button jslinked to a frame slider (``self.play``, ``self.frame``).
 

@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike
 from .. import plot, rotations, scene
 from ..keyframes import Track
 from ..mesh import Mesh, default_mesh
-from ._base import Explorer, guarded
+from ._base import Explorer, guarded, in_scene_thread
 
 __all__ = [
     "SceneExplorer",
@@ -222,11 +222,10 @@ class SceneExplorer(Explorer):
         self.mesh.transformed(matrix, translation, out=self._buffer)
         self.viewer.set_points(self.meshes[name], self._buffer)
 
+    @in_scene_thread
     @guarded
     def update(self) -> None:
         """Recompute what the controls say and render (in the thread that owns the scene)."""
-        if self.viewer.defer(self.update):
-            return
         self._update()
         self.viewer.render()
         self.updates += 1
@@ -435,10 +434,9 @@ class MatrixLerpExplorer(SceneExplorer):
 
     @guarded
     def _on_keys(self, change) -> None:
-        if self.viewer.defer(self._keys_changed):
-            return
         self._keys_changed()
 
+    @in_scene_thread
     @guarded
     def _keys_changed(self) -> None:
         self._set_keys()
@@ -876,10 +874,9 @@ class _KeysExplorer(SceneExplorer):
 
     @guarded
     def _on_keys(self, change) -> None:
-        if self.viewer.defer(self._keys_changed):
-            return
         self._keys_changed()
 
+    @in_scene_thread
     @guarded
     def _keys_changed(self) -> None:
         self._set_keys()

@@ -507,3 +507,22 @@ def pixel_mismatch(shown, expected) -> float:
     if shown.shape != expected.shape:
         return 1.0
     return float(np.mean(np.any(shown != expected, axis=-1)))
+
+
+MARK = "kfanim-under-test"  # a CSS class the tests put on the explorer's view
+
+
+def find_explorer_source(class_name: str) -> str:
+    """Kernel code: mark the notebook's first ``kfanim.widgets.<class_name>`` (by cell order)
+    as ``_kfanim_under_test``, add MARK to its view so the page can find it, print the count."""
+    return f"""
+import gc as _gc, json as _json
+from IPython import get_ipython as _ip
+from kfanim.widgets import {class_name} as _Explorer
+_out = _ip().user_ns.get("Out", {{}})
+_found = [v for _, v in sorted(_out.items()) if isinstance(v, _Explorer)]
+_found = _found or [o for o in _gc.get_objects() if isinstance(o, _Explorer)]
+_kfanim_under_test = _found[0]
+_kfanim_under_test.view.add_class("{MARK}")
+print(_json.dumps(len(_found)))
+"""

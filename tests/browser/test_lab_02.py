@@ -19,8 +19,10 @@ from pathlib import Path
 import pytest
 
 from .conftest import (
+    MARK,
     canvas_pixels,
     errors_on_page,
+    find_explorer_source,
     kernel_eval,
     open_notebook,
     pixel_mismatch,
@@ -33,7 +35,6 @@ from .conftest import (
 
 NOTEBOOK = "02_linear_and_hermite"
 REPO = Path(__file__).resolve().parents[2]
-MARK = "kfanim-under-test"  # a CSS class the test puts on the explorer's view
 
 pytestmark = pytest.mark.skipif(
     not (REPO / "notebooks" / f"{NOTEBOOK}.ipynb").exists(),
@@ -43,17 +44,7 @@ pytestmark = pytest.mark.skipif(
 # Kernel side: find the notebook's first Hermite explorer (by cell order), mark its view so the
 # page can find it, and say where it draws each key (as fractions of the figure, from the top
 # left) so the mouse can press on one.
-FIND_EXPLORER = f"""
-import gc as _gc, json as _json
-from IPython import get_ipython as _ip
-from kfanim.widgets import HermiteExplorer as _Hermite
-_out = _ip().user_ns.get("Out", {{}})
-_found = [v for _, v in sorted(_out.items()) if isinstance(v, _Hermite)]
-_found = _found or [o for o in _gc.get_objects() if isinstance(o, _Hermite)]
-_kfanim_under_test = _found[0]
-_kfanim_under_test.view.add_class("{MARK}")
-print(_json.dumps(len(_found)))
-"""
+FIND_EXPLORER = find_explorer_source("HermiteExplorer")
 STATE = """
 import json as _json
 _e = _kfanim_under_test

@@ -16,7 +16,9 @@ import numpy as np
 import pytest
 
 from .conftest import (
+    MARK,
     errors_on_page,
+    find_explorer_source,
     kernel_eval,
     open_notebook,
     run_all_cells,
@@ -27,7 +29,6 @@ from .conftest import (
 
 NOTEBOOK = "08_gimbal_lock"
 REPO = Path(__file__).resolve().parents[2]
-MARK = "kfanim-under-test"  # a CSS class the test puts on the explorer's view
 
 pytestmark = pytest.mark.skipif(
     not (REPO / "notebooks" / f"{NOTEBOOK}.ipynb").exists(),
@@ -35,17 +36,7 @@ pytestmark = pytest.mark.skipif(
 )
 
 # Kernel side: mark the notebook's first gimbal explorer (by cell order) so the page can find it.
-FIND_EXPLORER = f"""
-import gc as _gc, json as _json
-from IPython import get_ipython as _ip
-from kfanim.widgets import GimbalExplorer as _Gimbal
-_out = _ip().user_ns.get("Out", {{}})
-_found = [v for _, v in sorted(_out.items()) if isinstance(v, _Gimbal)]
-_found = _found or [o for o in _gc.get_objects() if isinstance(o, _Gimbal)]
-_kfanim_under_test = _found[0]
-_kfanim_under_test.view.add_class("{MARK}")
-print(_json.dumps(len(_found)))
-"""
+FIND_EXPLORER = find_explorer_source("GimbalExplorer")
 STATE = """
 import json as _json
 import numpy as _np
