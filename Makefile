@@ -22,6 +22,8 @@ JUNIT_XML ?= build/test-results.xml
 
 # Debian packages: EGL and Mesa's software drivers for off-screen VTK; venv for python3 -m venv.
 SYSTEM_PACKAGES ?= libegl1 libgl1-mesa-dri
+# What the browser tests drive (make test): Debian's chromium, and a library it needs.
+BROWSER_PACKAGES ?= chromium libatomic1
 ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root,)
 NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
 LINTED := kfanim tests benchmarks $(wildcard notebooks docs/*.py)
@@ -29,7 +31,7 @@ LINTED := kfanim tests benchmarks $(wildcard notebooks docs/*.py)
 # The tools of the environment come first (jupyter, the kernel's python, ruff).
 export PATH := $(abspath $(BIN)):$(PATH)
 
-.PHONY: lab test lint notebooks images bench app system clean
+.PHONY: lab test fuzz lint notebooks images bench app system browser-system clean
 
 lab: $(STAMP)
 	@echo "Starting JupyterLab on the lessons: open the URL with the token that it prints below"
@@ -37,11 +39,19 @@ lab: $(STAMP)
 	$(BIN)/python -m jupyterlab --ip=$(IP) --port=$(PORT) --ServerApp.root_dir=$(CURDIR) \
 		--LabApp.default_url=/lab/tree/notebooks/00_index.ipynb $(ROOT_FLAG) $(LAB_ARGS)
 
-test: lint
+test: lint browser-system
 	@mkdir -p $(dir $(JUNIT_XML))
 	$(BIN)/python -m pytest -n $(PYTEST_WORKERS) --dist loadfile --junitxml=$(JUNIT_XML) \
 		tests $(wildcard notebooks) --nbval --nbval-current-env --nbval-sanitize-with tests/sanitize.cfg \
 		$(PYTEST_ARGS)
+
+# Exploratory fuzzing: the property and fuzz tests with random, many more hypothesis examples
+# (the `fuzz` profile in tests/conftest.py). `make test` and CI run the same tests derandomized.
+# A failure found here becomes an @example in its test.
+FUZZ_ARGS ?=
+fuzz: $(STAMP)
+	$(BIN)/python -m pytest -n $(PYTEST_WORKERS) -p no:cacheprovider -m "not browser" \
+		--hypothesis-profile=fuzz --hypothesis-show-statistics tests $(FUZZ_ARGS)
 
 lint: $(STAMP)
 	$(BIN)/ruff check $(LINTED)
@@ -93,6 +103,27 @@ system:
 			echo "Install them (as root), then run make again:"; \
 			echo "  sudo apt-get update && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y$$missing"; \
 			exit 1; \
+		fi; \
+	fi
+
+# The browser tests' packages: installed when run as root; otherwise the exact command is printed
+# and the browser tests are skipped (the test summary then says so in capitals; CI fails instead).
+browser-system:
+	@missing=""; \
+	if command -v dpkg-query >/dev/null 2>&1; then \
+		for package in $(BROWSER_PACKAGES); do \
+			dpkg-query -W -f='$${db:Status-Status}\n' $$package 2>/dev/null | grep -qx installed \
+				|| missing="$$missing $$package"; \
+		done; \
+	fi; \
+	if [ -n "$$missing" ]; then \
+		if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+			echo "Installing the Debian packages the browser tests need:$$missing"; \
+			apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y $$missing; \
+		else \
+			echo "*** The browser tests need these Debian packages:$$missing"; \
+			echo "*** Without them the browser tests are SKIPPED. Install them (as root) with:"; \
+			echo "***   sudo apt-get update && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y$$missing"; \
 		fi; \
 	fi
 

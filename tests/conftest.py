@@ -24,4 +24,34 @@ settings.register_profile(
     derandomize=True,
     suppress_health_check=[HealthCheck.too_slow],
 )
-settings.load_profile("ci" if os.environ.get("CI") else "default")
+# Exploratory: random, many more examples (`make fuzz`, or `pytest --hypothesis-profile=fuzz`).
+# What it finds becomes an @example in the test, so the derandomized runs keep it.
+settings.register_profile(
+    "fuzz",
+    max_examples=2000,
+    deadline=None,
+    derandomize=False,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+settings.load_profile(
+    os.environ.get("KFANIM_HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI") else "default")
+)
+
+
+def pytest_terminal_summary(terminalreporter):
+    """Say loudly, at the very end, when browser tests did not run (a silent skip hides them)."""
+    skipped = [
+        report
+        for report in terminalreporter.stats.get("skipped", [])
+        if "tests/browser/" in report.nodeid.replace("\\", "/")
+    ]
+    if not skipped:
+        return
+    reasons = sorted({str(report.longrepr[-1]) for report in skipped if report.longrepr})
+    terminalreporter.write_sep("!", f"BROWSER TESTS SKIPPED: {len(skipped)} did not run", red=True)
+    for reason in reasons:
+        terminalreporter.write_line(f"  reason: {reason}")
+    terminalreporter.write_line(
+        "  install what they drive (as root): apt-get update && "
+        "DEBIAN_FRONTEND=noninteractive apt-get install -y chromium libatomic1"
+    )

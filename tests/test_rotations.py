@@ -6,7 +6,7 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, example, given
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 from scipy.linalg import polar
@@ -207,11 +207,40 @@ def test_named_inverses_are_angles_from_matrix():
     np.testing.assert_allclose(kf.fixed_angles(kf.fixed_angles_from_matrix(R)), R, atol=2e-15)
 
 
+#: Entries of a rotation matrix lie in [-1, 1]; forward map and inverse each round a few times
+#: (three sines and cosines, two products and a sum per entry; atan2/arccos of such entries), so
+#: away from the lock the round trip reproduces every entry to a few ulp of 1: 16 eps bounds it.
+ROUND_TRIP_ULPS = 16 * np.finfo(float).eps
+
+
+def lock_distance_sine(middle: float, order: str) -> float:
+    """sin of the middle angle's distance from gimbal lock (0 or pi proper, +-pi/2 Tait-Bryan)."""
+    return abs(np.sin(middle)) if order in PROPER else abs(np.cos(middle))
+
+
 @given(angles=angle_triples, order=orders, kind=kinds)
+# Found by hypothesis on a fresh clone: a middle angle of -6.5e-15 is 6.5e-15 from the lock of a
+# proper order; locked, the round trip is off by twice that (1.3e-14), more than 3e-15.
+@example(angles=np.full(3, -6.5e-15), order="xyx", kind="fixed")
 def test_matrix_angles_matrix_round_trip(angles, order, kind):
     R = forward(kind)(angles, order)
-    back, _ = kf.angles_from_matrix(R, order, kind, return_locked=True)
-    np.testing.assert_allclose(forward(kind)(back, order), R, atol=3e-15)
+    back, locked = kf.angles_from_matrix(R, order, kind, return_locked=True)
+    # Derived bound: a few ulp; within GIMBAL_LOCK_TOLERANCE of the lock the last angle is set to
+    # 0, which moves the matrix by at most 2 sin(d), d the middle angle's distance from the lock.
+    tolerance = ROUND_TRIP_ULPS
+    if locked:
+        tolerance += 2 * lock_distance_sine(angles[1], order)
+    np.testing.assert_allclose(forward(kind)(back, order), R, rtol=0, atol=tolerance)
+
+
+def test_round_trip_bound_is_tight_enough_to_fail():
+    """The derived bound is not loose: the found case misses it without the lock term."""
+    angles, order = np.full(3, -6.5e-15), "xyx"
+    R = kf.fixed_angles(angles, order)
+    back, locked = kf.angles_from_matrix(R, order, "fixed", return_locked=True)
+    error = np.abs(kf.fixed_angles(back, order) - R).max()
+    assert locked
+    assert ROUND_TRIP_ULPS < error <= ROUND_TRIP_ULPS + 2 * lock_distance_sine(angles[1], order)
 
 
 @given(
@@ -231,7 +260,7 @@ def test_round_trip_stays_accurate_right_next_to_the_lock(first, last, offset, s
     back, locked = kf.angles_from_matrix(R, order, kind, return_locked=True)
     # treated as locked within the tolerance: then the matrix is off by about the offset
     assert locked == (offset < kf.GIMBAL_LOCK_TOLERANCE)
-    tolerance = 3e-15 + (2 * offset if locked else 0.0)
+    tolerance = ROUND_TRIP_ULPS + (2 * offset if locked else 0.0)
     np.testing.assert_allclose(forward(kind)(back, order), R, atol=tolerance)
     np.testing.assert_allclose(back[1], middle, atol=1e-14)
 
