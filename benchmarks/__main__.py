@@ -4,8 +4,11 @@
 
 Each ``benchmarks/bench_<topic>.py`` defines ``run(quick: bool = False)`` returning rows made by
 ``_harness.compare`` (kfanim against a reference library) or ``_harness.latency`` (an explorer's
-update, slider change to finished redraw). A module that fails is reported and the others still
-run; the exit status is then 1. Targets not met are reported in the table, not in the exit status.
+update, slider change to finished redraw), or rows of its own kind that describe themselves: a
+class attribute ``HEADER`` (the column names), a method ``cells()`` (one string per column) and
+a property ``met``; each such kind gets a table of its own. A module that fails is reported and
+the others still run; the exit status is then 1. Targets not met are reported in the table, not
+in the exit status.
 """
 
 from __future__ import annotations
@@ -23,6 +26,16 @@ from benchmarks._harness import Comparison, Latency
 
 PACKAGE = "benchmarks"
 DIRECTORY = Path(__file__).resolve().parent
+
+
+def is_row(row) -> bool:
+    """A Comparison, a Latency, or a row that describes itself (HEADER, cells(), met)."""
+    if isinstance(row, Comparison | Latency):
+        return True
+    header = getattr(type(row), "HEADER", None)
+    return (
+        isinstance(header, tuple) and callable(getattr(row, "cells", None)) and hasattr(row, "met")
+    )
 
 
 @dataclass
@@ -52,7 +65,7 @@ def run_modules(
 ) -> tuple[list[Comparison | Latency], list[Failure]]:
     """Import and run each module; a failing module becomes a Failure, the others go on."""
     log = log or sys.stderr
-    rows: list[Comparison | Latency] = []
+    rows: list = []
     failures: list[Failure] = []
     for name in names:
         print(f"running {name} ...", file=log, flush=True)
@@ -60,9 +73,12 @@ def run_modules(
         try:
             module = importlib.import_module(f"{package}.{name}")
             result = list(module.run(quick=quick))
-            bad = [row for row in result if not isinstance(row, Comparison | Latency)]
+            bad = [row for row in result if not is_row(row)]
             if bad:
-                raise TypeError(f"run() returned {bad[0]!r}; expected Comparison or Latency rows")
+                raise TypeError(
+                    f"run() returned {bad[0]!r}; expected Comparison or Latency rows (or rows "
+                    "with HEADER, cells() and met)"
+                )
         except Exception as exc:  # noqa: BLE001 - report it and run the other modules
             traceback.print_exc(file=log)
             failures.append(Failure(name, traceback.format_exception_only(exc)[-1].strip()))
@@ -107,7 +123,14 @@ def format_table(rows: Sequence[Comparison | Latency], failures: Sequence[Failur
     """One table: comparisons against the reference libraries, then update latencies."""
     comparisons = [row for row in rows if isinstance(row, Comparison)]
     latencies = [row for row in rows if isinstance(row, Latency)]
-    name_width = max([len("update latency"), *(len(row.name) for row in rows)])
+    others: dict[type, list] = {}
+    for row in rows:
+        if not isinstance(row, Comparison | Latency):
+            others.setdefault(type(row), []).append(row)
+    name_width = max(
+        [len("update latency"), *(len(row.name) for row in rows)]
+        + [len(kind.HEADER[0]) for kind in others]
+    )
     lines: list[str] = []
     if comparisons:
         header = ["benchmark", "kfanim median", "reference", "reference median", "ratio"]
@@ -133,6 +156,14 @@ def format_table(rows: Sequence[Comparison | Latency], failures: Sequence[Failur
         ]
         lines += _table(
             ["update latency", "median ms", "p95 ms", "target", "met"], body, name_width
+        )
+    for kind, group in others.items():
+        if lines:
+            lines.append("")
+        body = [[*row.cells(), _met(row)] for row in group]
+        text_columns = {i for i, cell in enumerate(body[0]) if not cell[:1].isdigit()}
+        lines += _table(
+            [*kind.HEADER, "met"], body, name_width, left=text_columns - {len(body[0]) - 1}
         )
     if not rows:
         lines.append("no benchmark rows")

@@ -2,6 +2,14 @@
 
 import sys
 
-from .cli import main
 
-sys.exit(main())
+def _run() -> int:
+    try:
+        from .cli import main
+    except KeyboardInterrupt:  # Ctrl-C while the package is still importing
+        sys.stderr.write("kfanim: interrupted; nothing was written\n")
+        return 130
+    return main()
+
+
+sys.exit(_run())

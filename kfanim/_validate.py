@@ -47,20 +47,53 @@ def as_float_array(name: str, value: ArrayLike) -> np.ndarray:
         raw = np.asarray(value)
     except ValueError as exc:  # ragged nested lists
         raise ValueError(
-            f"{name} must be a regular array of numbers (rows of equal length); got {value!r:.80}"
+            f"{name} must be a regular array of numbers (rows of equal length); got {_short(value)}"
         ) from exc
     kind = raw.dtype.kind
     if kind == "O":  # a list mixing numbers with None, text, True/False or complex numbers
         kind = next((k for k in map(_element_kind, raw.flat) if k in "bcU"), "O")
+    elif kind in "iuf" and isinstance(value, list | tuple) and _holds_bool(value):
+        kind = "b"  # numpy reads [True, 0] as the integers [1, 0]
     if kind in "bc":
         what = "True/False" if kind == "b" else "complex numbers"
-        raise ValueError(f"{name} must be real numbers, not {what}; got {value!r:.80}")
+        raise ValueError(f"{name} must be real numbers, not {what}; got {_short(value)}")
     if kind in "USV":
-        raise ValueError(f"{name} must be numeric; got {value!r:.80}")
+        raise ValueError(f"{name} must be numeric; got {_short(value)}")
     try:
         return np.asarray(raw, dtype=float)
+    except OverflowError as exc:  # a Python int beyond the float range, such as 10**400
+        raise ValueError(
+            f"{name} must be numbers within the float range (|x| < {_FLOAT_MAX:.3g}); got "
+            f"{_short(value)}"
+        ) from exc
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be numeric; got {value!r:.80}") from exc
+        raise ValueError(f"{name} must be numeric; got {_short(value)}") from exc
+
+
+#: The largest finite float64; results are checked against it (never inf from finite input).
+_FLOAT_MAX = float(np.finfo(float).max)
+
+
+def _holds_bool(value) -> bool:
+    """True when a (nested) list or tuple holds True/False, including numpy booleans."""
+    stack = [value]
+    while stack:
+        items = stack.pop()
+        for item in items:
+            if isinstance(item, bool | np.bool_):
+                return True
+            if isinstance(item, list | tuple):
+                stack.append(item)
+    return False
+
+
+def _short(value) -> str:
+    """``repr(value)`` cut to 80 characters (a 10**400 has 401 digits)."""
+    try:
+        text = repr(value)
+    except ValueError:  # int -> str conversion limit of huge integers
+        text = f"an integer of about {value.bit_length() * 0.30103:.0f} digits"
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 def _element_kind(item) -> str:
@@ -70,11 +103,30 @@ def _element_kind(item) -> str:
     return np.asarray(item).dtype.kind
 
 
-def check_integer(name: str, value, minimum: int) -> int:
-    """A whole number (int or numpy integer, not True/False) of at least ``minimum``."""
+def check_integer(name: str, value, minimum: int, maximum: int | None = None) -> int:
+    """A whole number (int or numpy integer, not True/False) of at least ``minimum`` (and at
+    most ``maximum`` when given)."""
     if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}; got {name} = {value!r}")
+        raise ValueError(f"{name} must be an integer >= {minimum}; got {name} = {_short(value)}")
+    if maximum is not None and value > maximum:
+        raise ValueError(
+            f"{name} must be an integer in [{minimum}, {maximum}]; got {name} = {_short(value)}"
+        )
     return int(value)
+
+
+def check_result(name: str, array: np.ndarray, why: str) -> np.ndarray:
+    """Raise if a computed ``array`` (tangents, coefficients, a result) is not finite.
+
+    ``why`` says in the message what made it overflow, e.g. "values too large".
+    """
+    bad = ~np.isfinite(array)
+    if bad.any():
+        where = ""
+        if np.ndim(array):
+            where = f" (first at index {', '.join(str(int(i)) for i in np.argwhere(bad)[0])})"
+        raise ValueError(f"{why}: {name} overflows the float range{where}")
+    return array
 
 
 def readonly(array: ArrayLike) -> np.ndarray:
@@ -94,7 +146,20 @@ def check_times(name: str, times: ArrayLike, minimum: int = 2) -> np.ndarray:
             f"{name} needs at least {minimum} key{'s' if minimum != 1 else ''}; got {t.size}"
         )
     check_finite(name, t)
-    steps = np.diff(t)
+    with np.errstate(over="ignore"):
+        steps = np.diff(t)
+        span = t[-1] - t[0] if t.size else 0.0
+    if np.isfinite(steps).all() and not np.isfinite(span):
+        raise ValueError(
+            f"{name} must span a range within the float range; {name}[-1] - {name}[0] = "
+            f"{_fmt(t[-1])} - {_fmt(t[0])} overflows"
+        )
+    if not np.isfinite(steps).all():
+        i = int(np.argmax(~np.isfinite(steps))) + 1
+        raise ValueError(
+            f"{name} must have steps within the float range; {name}[{i}] - {name}[{i - 1}] = "
+            f"{_fmt(t[i])} - {_fmt(t[i - 1])} overflows"
+        )
     if (steps <= 0).any():
         i = int(np.argmax(steps <= 0)) + 1
         raise ValueError(

@@ -34,6 +34,16 @@ last. Bezier curves and B-splines have a parameter ``u`` that must lie in their 
 1e-12 of an end, like ``u = 1 + 1e-15``), which counts as the end. At an interior key a piecewise
 curve is right-continuous: a derivative that jumps there takes the value of the segment after it.
 
+Robustness: a curve that constructs returns finite values and derivatives for every finite t.
+Constructors check what they build: tangents (a message names the key), and for every
+polynomial piece of length h the bounds ``sum_{k >= r} k!/(k-r)! |c_k| h^(k-r)`` of its r-th
+derivative, for every r. So keys near the largest float (1.8e308), or time steps so short that a
+derivative would exceed it (``Hermite([0, 1e-300], [0, 1], [0, 0])``: P'' ~ 6 / h^2), raise
+``ValueError`` at construction; ``Linear([0, 1e-300], [0, 1])`` (slope 1e300) is fine. Size
+limits, refused before any large work: ``MAX_POLYNOMIAL_KEYS``, ``MAX_POLYNOMIAL_WORK``,
+``MAX_BEZIER_DEGREE``, ``MAX_CASTELJAU_NUMBERS``, ``MAX_BSPLINE_DEGREE``,
+``MAX_BSPLINE_POINTS``.
+
 Speed: every curve is converted at construction to polynomial pieces in ``s = t - t_i`` and
 evaluated with Horner's rule in numpy. Sorted samples are evaluated one segment slice at a time
 (no gathers); unsorted ones with ``searchsorted``. There is no Python loop over ``t``.
@@ -56,6 +66,7 @@ from ._validate import (
     check_finite,
     check_integer,
     check_parameter,
+    check_result,
     check_times,
     check_values,
     readonly,
@@ -70,6 +81,12 @@ __all__ = [
     "Polynomial",
     "Bezier",
     "BSpline",
+    "MAX_BEZIER_DEGREE",
+    "MAX_BSPLINE_DEGREE",
+    "MAX_BSPLINE_POINTS",
+    "MAX_CASTELJAU_NUMBERS",
+    "MAX_POLYNOMIAL_KEYS",
+    "MAX_POLYNOMIAL_WORK",
     "hermite_basis",
     "hermite_basis_derivative",
     "hermite_matrix",
@@ -110,6 +127,46 @@ def _derivative_coefficients(coef: np.ndarray, order: int) -> np.ndarray:
     for j in range(order):
         falling *= k - j
     return coef[order:] * falling[:, None, None]
+
+
+def _check_piece_bounds(breaks: np.ndarray, coef: np.ndarray, what: str) -> None:
+    """Refuse pieces whose values or derivatives could overflow anywhere on their interval.
+
+    On piece i of length h the r-th derivative is bounded by
+    ``M_r = sum_{k >= r} k! / (k - r)! |c_k| h^(k - r)``; the partial sums of Horner's rule are
+    bounded by the same numbers. So when every ``M_r`` is finite (with a margin for rounding),
+    every value and every derivative, and every intermediate of their evaluation, is finite for
+    every t. O(K^2 d n) at construction; K <= 4 for the local curves.
+    """
+    count = coef.shape[0]
+    if not np.isfinite(coef).all():
+        index = np.argwhere(~np.isfinite(coef))[0]
+        power, segment = int(index[0]), int(index[2])
+        raise ValueError(
+            f"{what} cannot be built: values too large for the time steps: the coefficient of "
+            f"s^{power} on segment {segment} (keys {segment} and {segment + 1}) overflows"
+        )
+    h = np.diff(breaks)
+    magnitude = np.abs(coef)
+    with np.errstate(over="ignore", invalid="ignore"):
+        for r in range(count):
+            bound = np.zeros(coef.shape[1:])
+            for k in range(count - 1, r - 1, -1):  # Horner in h on |c_k| k!/(k-r)!
+                bound = bound * h + magnitude[k] * float(math.perm(k, r))
+            bad = ~np.isfinite(bound * _ROUNDING_MARGIN)
+            if bad.any():
+                segment = int(np.argwhere(bad)[0][1])
+                what_r = "values" if r == 0 else f"derivative of order {r}"
+                raise ValueError(
+                    f"{what} cannot be built: values too large for the time steps: the {what_r} "
+                    f"on segment {segment} (from {_fmt(breaks[segment])} to "
+                    f"{_fmt(breaks[segment + 1])}) may overflow the float range; use smaller "
+                    f"values or longer time steps"
+                )
+
+
+# Bounds must stay finite when multiplied by this (rounding in Horner's rule is far smaller).
+_ROUNDING_MARGIN = 1.0 + 1e-9
 
 
 def _horner(count: int, term, s: np.ndarray, out: np.ndarray) -> None:
@@ -194,6 +251,13 @@ class Curve:
             if not inside and not self.holds_ends:  # raises, or moves rounding onto the ends
                 flat, inside = check_parameter(name, flat, start, end), True
         out = self._evaluate(flat, order, inside)
+        if not np.isfinite(out).all():  # a safety net: constructors refuse what could overflow
+            i = int(np.argwhere(~np.isfinite(out))[0][1])
+            what = "value" if order == 0 else f"derivative of order {order}"
+            raise ValueError(
+                f"the curve's {what} at {name} = {_fmt(flat[i])} overflows the float range "
+                f"({self!r}); use smaller values or fewer keys"
+            )
         if self._scalar:
             return out[0].reshape(shape)[()]
         if not shape:
@@ -216,9 +280,10 @@ class _Pieces(Curve):
     _breaks: np.ndarray  # (nseg + 1,)
     _coef: np.ndarray  # (K, d, nseg), power basis in s, lowest power first
 
-    def _set_pieces(self, breaks: np.ndarray, coef: np.ndarray) -> None:
+    def _set_pieces(self, breaks: np.ndarray, coef: np.ndarray, what: str = "") -> None:
         self._breaks = np.ascontiguousarray(breaks, dtype=float)
         self._coef = np.ascontiguousarray(coef, dtype=float)
+        _check_piece_bounds(self._breaks, self._coef, what or type(self).__name__)
         self._cache: dict[int, np.ndarray] = {0: self._coef}
         self.domain = (float(breaks[0]), float(breaks[-1]))
 
@@ -322,9 +387,10 @@ def _hermite_coefficients(times, values, outgoing, incoming) -> np.ndarray:
     h = np.diff(times)[:, None]
     p0, p1 = values[:-1], values[1:]
     m0, m1 = outgoing[:-1], incoming[1:]
-    slope = (p1 - p0) / h
-    c2 = (3.0 * slope - 2.0 * m0 - m1) / h
-    c3 = (m0 + m1 - 2.0 * slope) / (h * h)
+    with np.errstate(over="ignore", invalid="ignore", under="ignore"):  # checked by the caller
+        slope = (p1 - p0) / h
+        c2 = (3.0 * slope - 2.0 * m0 - m1) / h
+        c3 = (m0 + m1 - 2.0 * slope) / h / h
     return np.stack([p0, m0, c2, c3]).transpose(0, 2, 1)
 
 
@@ -340,7 +406,9 @@ class Linear(_LocalCurve):
 
     def __init__(self, times: ArrayLike, values: ArrayLike):
         times, values2d = self._set_keys(times, values, minimum=2)
-        slopes = np.diff(values2d, axis=0) / np.diff(times)[:, None]
+        with np.errstate(over="ignore", invalid="ignore"):  # checked below
+            slopes = np.diff(values2d, axis=0) / np.diff(times)[:, None]
+        _check_tangents("the slope after", slopes)
         self._set_pieces(times, np.stack([values2d[:-1], slopes]).transpose(0, 2, 1))
         self.outgoing_tangents = self._values_shape(np.vstack([slopes, slopes[-1:]]))
         self.incoming_tangents = self._values_shape(np.vstack([slopes[:1], slopes]))
@@ -381,9 +449,22 @@ def catmull_rom_tangents(times: ArrayLike, values: ArrayLike) -> np.ndarray:
 
 def _catmull_rom_tangents(times: np.ndarray, values: np.ndarray) -> np.ndarray:
     tangents = np.empty_like(values)
-    tangents[1:-1] = (values[2:] - values[:-2]) / (times[2:] - times[:-2])[:, None]
-    tangents[0] = (values[1] - values[0]) / (times[1] - times[0])
-    tangents[-1] = (values[-1] - values[-2]) / (times[-1] - times[-2])
+    with np.errstate(over="ignore", invalid="ignore"):  # checked below
+        tangents[1:-1] = (values[2:] - values[:-2]) / (times[2:] - times[:-2])[:, None]
+        tangents[0] = (values[1] - values[0]) / (times[1] - times[0])
+        tangents[-1] = (values[-1] - values[-2]) / (times[-1] - times[-2])
+    return _check_tangents("tangent", tangents)
+
+
+def _check_tangents(what: str, tangents: np.ndarray) -> np.ndarray:
+    """Refuse tangents built from finite keys that overflowed, naming the key."""
+    bad = ~np.isfinite(tangents)
+    if bad.any():
+        key = int(np.argwhere(bad)[0][0])
+        raise ValueError(
+            f"values too large for the time steps: {what} at key {key} overflows the float "
+            f"range; use smaller values or longer time steps"
+        )
     return tangents
 
 
@@ -454,16 +535,24 @@ def _kb_tangents(times, values, tension, continuity, bias):
     t, c, b = tension[:, None], continuity[:, None], bias[:, None]
     incoming = np.empty_like(values)
     outgoing = np.empty_like(values)
-    before = values[1:-1] - values[:-2]
-    after = values[2:] - values[1:-1]
     span = (times[2:] - times[:-2])[:, None]
     ti, ci, bi = t[1:-1], c[1:-1], b[1:-1]
-    incoming[1:-1] = (1 - ti) * ((1 - ci) * (1 + bi) * before + (1 + ci) * (1 - bi) * after) / span
-    outgoing[1:-1] = (1 - ti) * ((1 + ci) * (1 + bi) * before + (1 - ci) * (1 - bi) * after) / span
-    first = (values[1] - values[0]) / (times[1] - times[0])
-    last = (values[-1] - values[-2]) / (times[-1] - times[-2])
-    incoming[0] = outgoing[0] = (1 - t[0]) * first
-    incoming[-1] = outgoing[-1] = (1 - t[-1]) * last
+    with np.errstate(over="ignore", invalid="ignore"):  # checked below
+        before = values[1:-1] - values[:-2]
+        after = values[2:] - values[1:-1]
+        incoming[1:-1] = (
+            (1 - ti) * ((1 - ci) * (1 + bi) * before + (1 + ci) * (1 - bi) * after) / span
+        )
+        outgoing[1:-1] = (
+            (1 - ti) * ((1 + ci) * (1 + bi) * before + (1 - ci) * (1 - bi) * after) / span
+        )
+        first = (values[1] - values[0]) / (times[1] - times[0])
+        last = (values[-1] - values[-2]) / (times[-1] - times[-2])
+        incoming[0] = outgoing[0] = (1 - t[0]) * first
+        incoming[-1] = outgoing[-1] = (1 - t[-1]) * last
+    why = "incoming tangent (values, tension, continuity or bias too large)"
+    _check_tangents(why, incoming)
+    _check_tangents(why.replace("incoming", "outgoing"), outgoing)
     return incoming, outgoing
 
 
@@ -500,20 +589,32 @@ class Polynomial(_KeyCurve):
 
     ``P(t) = sum_j w_j P_j / (t - t_j)  /  sum_j w_j / (t - t_j)``,
     ``w_j = 1 / prod_{k != j} (t_j - t_k)`` (the second barycentric formula, numerically
-    stable; weights are scaled by a common factor that cancels). Derivatives: the k-th
-    derivative is the polynomial of degree n - 1 - k through ``D^k P`` at the keys, with the
-    differentiation matrix ``D_ij = (w_j / w_i) / (t_i - t_j)``, ``D_ii = -sum_{j != i} D_ij``.
+    stable). The weights are computed as logarithms ``-sum_k log|t_j - t_k|`` and scaled so the
+    largest is 1 (``weights``): a common factor cancels, and with thousands of keys the products
+    would overflow or underflow. Derivatives: the k-th derivative is the polynomial of degree
+    n - 1 - k through ``D^k P`` at the keys, with the differentiation matrix
+    ``D_ij = (w_j / w_i) / (t_i - t_j)``, ``D_ii = -sum_{j != i} D_ij`` (applied in blocks of
+    rows: memory O(n), time O(k n^2) for order k).
+
+    Limits (refused with ``ValueError``): at most ``MAX_POLYNOMIAL_KEYS`` keys; a derivative of
+    order k with ``k n^2 > MAX_POLYNOMIAL_WORK``; values or derivatives beyond the float range
+    (a polynomial through many keys can grow far beyond its keys between them: Runge). With
+    many equally spaced keys the polynomial is ill-conditioned near the ends (its Lebesgue
+    constant grows like 2^n), so rounding dominates there; the lesson shows why.
     Needs at least 1 key (one key gives a constant). Holds its end keys outside them.
     """
 
-    _CHUNK = 8192
-
     def __init__(self, times: ArrayLike, values: ArrayLike):
+        count = _key_count(times)
+        if count > MAX_POLYNOMIAL_KEYS:
+            raise ValueError(
+                f"times has {count} keys; Polynomial takes at most MAX_POLYNOMIAL_KEYS = "
+                f"{MAX_POLYNOMIAL_KEYS} (a global polynomial of that degree is numerically "
+                f"meaningless; use a local curve such as CatmullRom)"
+            )
         times, values2d = self._set_keys(times, values, minimum=1)
-        scale = 4.0 / (times[-1] - times[0]) if times.size > 1 else 1.0
-        diff = (times[:, None] - times[None, :]) * scale
-        np.fill_diagonal(diff, 1.0)
-        self.weights = readonly(1.0 / np.prod(diff, axis=1))
+        self._log_weights, self._signs = _log_barycentric_weights(times)
+        self.weights = readonly(self._signs * np.exp(self._log_weights))
         self._derivative_values = {0: values2d}
         self.domain = (float(times[0]), float(times[-1]))
 
@@ -522,24 +623,57 @@ class Polynomial(_KeyCurve):
         n = self.times.size
         if order >= n:
             return np.zeros((n, self._derivative_values[0].shape[1]))
-        if order not in self._derivative_values:
-            x, w = self.times, self.weights
-            diff = x[:, None] - x[None, :]
-            np.fill_diagonal(diff, 1.0)
-            matrix = (w[None, :] / w[:, None]) / diff
-            np.fill_diagonal(matrix, 0.0)
-            np.fill_diagonal(matrix, -matrix.sum(axis=1))
-            previous = self._key_derivatives(order - 1)
-            self._derivative_values[order] = matrix @ previous
+        if order * n * n > MAX_POLYNOMIAL_WORK:
+            raise ValueError(
+                f"order must be at most {MAX_POLYNOMIAL_WORK // (n * n)} for a Polynomial "
+                f"through {n} keys (order * n^2 <= MAX_POLYNOMIAL_WORK = {MAX_POLYNOMIAL_WORK}); "
+                f"got order = {order}"
+            )
+        for k in range(1, order + 1):
+            if k not in self._derivative_values:
+                previous = self._derivative_values[k - 1]
+                current = self._apply_differentiation(previous)
+                check_result(
+                    f"the derivative of order {k} at the keys",
+                    current,
+                    f"a Polynomial through {n} keys is too ill-conditioned for this derivative "
+                    f"(use fewer keys or a local curve)",
+                )
+                self._derivative_values[k] = current
         return self._derivative_values[order]
+
+    def _apply_differentiation(self, keys: np.ndarray) -> np.ndarray:
+        """``D @ keys`` in blocks of rows (memory O(n * block))."""
+        x, log_w, sign = self.times, self._log_weights, self._signs
+        n = x.size
+        out = np.empty_like(keys)
+        rows = max(1, _POLYNOMIAL_BLOCK // n)
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
+            for a in range(0, n, rows):
+                b = min(a + rows, n)
+                diff = x[a:b, None] - x[None, :]
+                index = np.arange(a, b)
+                diff[index - a, index] = 1.0
+                # (w_j / w_i) / (t_i - t_j), as one exponential: no overflow of the ratio alone
+                magnitude = np.exp(log_w[None, :] - log_w[a:b, None] - np.log(np.abs(diff)))
+                matrix = (sign[None, :] * sign[a:b, None]) * np.sign(diff) * magnitude
+                matrix[index - a, index] = 0.0
+                # sum_j D_ij (P_j - P_i), which is D @ P with D_ii = -sum_{j != i} D_ij
+                out[a:b] = matrix @ keys - matrix.sum(axis=1)[:, None] * keys[a:b]
+        return out
 
     def _evaluate(self, t: np.ndarray, order: int, inside: bool) -> np.ndarray:
         keys = self._key_derivatives(order)
         out = np.empty((keys.shape[1], t.size))
         query = t if inside else np.clip(t, *self.domain)
-        for start in range(0, t.size, self._CHUNK):
-            part = query[start : start + self._CHUNK]
-            out[:, start : start + part.size] = self._barycentric(part, keys).T
+        scale = np.abs(keys).max(axis=0)  # keys scaled to [-1, 1]: the sums cannot overflow
+        scale[scale == 0] = 1.0
+        scaled = keys / scale
+        chunk = max(1, _POLYNOMIAL_BLOCK // self.times.size)
+        for start in range(0, t.size, chunk):
+            part = query[start : start + chunk]
+            with np.errstate(over="ignore", invalid="ignore"):  # checked by evaluate
+                out[:, start : start + part.size] = (self._barycentric(part, scaled) * scale).T
         if not inside and order > 0:
             out[:, (t < self.domain[0]) | (t > self.domain[1])] = 0.0
         return out
@@ -548,12 +682,51 @@ class Polynomial(_KeyCurve):
         diff = t[:, None] - self.times[None, :]
         exact = diff == 0.0
         diff[exact] = 1.0
-        q = self.weights / diff
+        # multiply every term of a row by its smallest |t - t_j|: no term can overflow
+        nearest = np.abs(diff).min(axis=1, keepdims=True)
+        q = self.weights * (nearest / diff)
         with np.errstate(divide="ignore", invalid="ignore"):  # rows at a key are replaced below
             result = (q @ keys) / q.sum(axis=1)[:, None]
         rows, cols = np.nonzero(exact)
         result[rows] = keys[cols]
         return result
+
+
+#: Most keys of a ``Polynomial``: a lesson shows Runge's phenomenon with about 5 to 20 keys;
+#: beyond a few dozen a global polynomial is numerically meaningless.
+MAX_POLYNOMIAL_KEYS = 5000
+#: Most work ``order * n^2`` of one ``Polynomial`` derivative (under a second): every order
+#: below n up to about 400 keys, order 2 at ``MAX_POLYNOMIAL_KEYS``.
+MAX_POLYNOMIAL_WORK = 1 << 26
+_POLYNOMIAL_BLOCK = 1 << 18  # numbers per block of the n-wide barycentric arrays (2 MiB)
+
+
+def _key_count(times) -> int:
+    """The number of keys, read in O(1) from the length when there is one (before conversion)."""
+    try:
+        return len(times)
+    except TypeError:
+        return 0
+
+
+def _log_barycentric_weights(times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``log|w_j| - max`` and ``sign w_j`` of ``w_j = 1 / prod_{k != j} (t_j - t_k)``.
+
+    Sorted times: ``t_j - t_k < 0`` for the n - 1 - j keys after j, so the sign is
+    ``(-1)^(n - 1 - j)``. Blocks of rows keep memory O(n).
+    """
+    n = times.size
+    log_w = np.empty(n)
+    rows = max(1, _POLYNOMIAL_BLOCK // n)
+    for a in range(0, n, rows):
+        b = min(a + rows, n)
+        diff = np.abs(times[a:b, None] - times[None, :])
+        index = np.arange(a, b)
+        diff[index - a, index] = 1.0
+        log_w[a:b] = -np.log(diff).sum(axis=1)
+    log_w -= log_w.max()
+    signs = np.where((n - 1 - np.arange(n)) % 2 == 0, 1.0, -1.0)
+    return log_w, signs
 
 
 # --------------------------------------------------------------------------------------------
@@ -562,13 +735,42 @@ class Polynomial(_KeyCurve):
 def bernstein(n: int, i: int, u: ArrayLike) -> np.ndarray:
     """The Bernstein polynomial ``B_{i,n}(u) = C(n, i) u^i (1 - u)^(n - i)``, 0 <= i <= n.
 
-    Vectorized over ``u`` (any real u; the basis is used on [0, 1]).
+    Vectorized over ``u`` (any real u; the basis is used on [0, 1]); ``n`` at most
+    ``MAX_BEZIER_DEGREE``. Where the direct product would overflow or underflow (``C(n, i)``
+    passes 1e308 from n = 1030 on, while ``u^i`` underflows), it is computed from logarithms:
+    ``exp(log C(n, i) + i log|u| + (n - i) log|1 - u|)`` with ``log C`` from the exact integer.
+    A value beyond the float range (u far outside [0, 1]) raises ``ValueError``.
     """
-    n = check_integer("n", n, 0)
+    n = check_integer("n", n, 0, MAX_BEZIER_DEGREE)
     if isinstance(i, bool) or not isinstance(i, int | np.integer) or not 0 <= i <= n:
         raise ValueError(f"i must be an integer with 0 <= i <= n = {n}; got i = {i!r}")
+    i = int(i)
     u = check_finite("u", as_float_array("u", u))
-    return math.comb(n, int(i)) * u**i * (1.0 - u) ** (n - i)
+    comb = math.comb(n, i)
+    with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
+        rest = 1.0 - u
+        left, right = u**i, rest ** (n - i)
+        direct = (float(comb) if comb < 2**1000 else np.inf) * left * right
+        tiny = np.finfo(float).tiny
+        normal = (np.abs(left) >= tiny) & (np.abs(right) >= tiny) & np.isfinite(direct)
+        if normal.all():
+            return direct
+        log_value = (
+            math.log(comb)
+            + (i * np.log(np.abs(u)) if i else 0.0)
+            + ((n - i) * np.log(np.abs(rest)) if n - i else 0.0)
+        )
+        sign = np.where((u < 0) & (i % 2 == 1), -1.0, 1.0)
+        sign = np.where((rest < 0) & ((n - i) % 2 == 1), -sign, sign)
+        result = np.where(normal, direct, sign * np.exp(log_value))
+    return check_result(f"bernstein({n}, {i}, u)", result, "u too far outside [0, 1]")
+
+
+#: Highest degree of a Bezier curve (and of ``bernstein``): de Casteljau's algorithm costs
+#: O(n^2) per point, and a lesson draws curves of degree 1 to about 10.
+MAX_BEZIER_DEGREE = 1100
+#: Most numbers ``de_casteljau`` returns (every level of the construction at every u; 80 MB).
+MAX_CASTELJAU_NUMBERS = 10_000_000
 
 
 def de_casteljau(points: ArrayLike, u: ArrayLike) -> list[np.ndarray]:
@@ -582,9 +784,18 @@ def de_casteljau(points: ArrayLike, u: ArrayLike) -> list[np.ndarray]:
     (scalar u) or ``levels[-1][:, 0]`` (array u).
     """
     points2d, scalar = check_values("points", points)
-    if points2d.shape[0] < 1:
+    count = points2d.shape[0]
+    if count < 1:
         raise ValueError("points needs at least 1 point; got 0")
+    _check_bezier_count(count)
     uu = check_parameter("u", u)
+    numbers = uu.size * count * (count + 1) // 2 * points2d.shape[1]
+    if numbers > MAX_CASTELJAU_NUMBERS:
+        raise ValueError(
+            f"de_casteljau would return {numbers} numbers (every level at every u) for "
+            f"{count} points and {uu.size} values of u; at most MAX_CASTELJAU_NUMBERS = "
+            f"{MAX_CASTELJAU_NUMBERS}: use fewer u values, or Bezier(points)(u) for the curve"
+        )
     weights = uu[..., None, None]
     level = np.broadcast_to(points2d, (*uu.shape, *points2d.shape)).copy()
     levels = [level]
@@ -605,14 +816,32 @@ def _casteljau_point(points: np.ndarray, u: np.ndarray) -> np.ndarray:
     return work[0]
 
 
+def _check_bezier_count(count: int) -> None:
+    if count > MAX_BEZIER_DEGREE + 1:
+        raise ValueError(
+            f"points has {count} points; at most MAX_BEZIER_DEGREE + 1 = {MAX_BEZIER_DEGREE + 1} "
+            f"(degree {MAX_BEZIER_DEGREE}; evaluation costs O(degree^2) per point): use a "
+            f"BSpline or a chain of low-degree curves"
+        )
+
+
+def _float(integer: int) -> float:
+    """A Python integer as a float, ``inf`` beyond the float range (no OverflowError)."""
+    try:
+        return float(integer)
+    except OverflowError:
+        return math.inf
+
+
 def _bezier_power_coefficients(points: np.ndarray) -> np.ndarray:
     """Power-basis coefficients a_j = C(n, j) Delta^j P_0, shape (n + 1, d)."""
     n = points.shape[0] - 1
     coef = np.empty_like(points)
     differences = points
-    for j in range(n + 1):
-        coef[j] = math.comb(n, j) * differences[0]
-        differences = np.diff(differences, axis=0)
+    with np.errstate(over="ignore", invalid="ignore"):  # checked by _set_pieces
+        for j in range(n + 1):
+            coef[j] = _float(math.comb(n, j)) * differences[0]
+            differences = np.diff(differences, axis=0)
     return coef
 
 
@@ -623,7 +852,9 @@ class Bezier(_Pieces):
     coefficients with Horner's rule (fast; well conditioned up to degree ~10),
     ``"casteljau"`` runs de Casteljau's algorithm (stable at any degree), ``"auto"`` (default)
     picks power up to degree 10. The derivative is the Bezier curve of ``derivative_points``:
-    ``n (P_{i+1} - P_i)`` for the first. Needs at least 2 points.
+    ``n (P_{i+1} - P_i)`` for the first; a derivative whose control points overflow the float
+    range raises ``ValueError`` (values of a curve are convex combinations of its points and
+    cannot overflow). Needs 2 to ``MAX_BEZIER_DEGREE + 1`` points.
     """
 
     parameter = "u"
@@ -633,6 +864,7 @@ class Bezier(_Pieces):
         points2d, self._scalar = check_values("points", points)
         if points2d.shape[0] < 2:
             raise ValueError(f"points needs at least 2 points; got {points2d.shape[0]}")
+        _check_bezier_count(points2d.shape[0])
         check_choice("method", method, ("auto", "power", "casteljau"))
         self.points = self._values_shape(points2d)
         self.degree = points2d.shape[0] - 1
@@ -640,8 +872,11 @@ class Bezier(_Pieces):
             method = "power" if self.degree <= _POWER_BASIS_MAX_DEGREE else "casteljau"
         self.method = method
         self._points2d = points2d
-        coef = _bezier_power_coefficients(points2d)[:, :, None]
-        self._set_pieces(np.array([0.0, 1.0]), coef)
+        if method == "power":
+            coef = _bezier_power_coefficients(points2d)[:, :, None]
+            self._set_pieces(np.array([0.0, 1.0]), coef, "Bezier(points, method='power')")
+        else:  # de Casteljau: convex combinations of the points, bounded by them
+            self.domain = (0.0, 1.0)
 
     def derivative_points(self, order: int = 1) -> np.ndarray:
         """Control points of the ``order``-th derivative (a Bezier curve of degree n - order):
@@ -654,8 +889,11 @@ class Bezier(_Pieces):
         n = self.degree
         if order > n:
             return np.zeros((1, self._points2d.shape[1]))
-        factor = math.perm(n, order)
-        return factor * np.diff(self._points2d, n=order, axis=0)
+        with np.errstate(over="ignore", invalid="ignore"):
+            points = _float(math.perm(n, order)) * np.diff(self._points2d, n=order, axis=0)
+        return check_result(
+            f"the control points of the derivative of order {order}", points, "points too large"
+        )
 
     def _evaluate(self, t: np.ndarray, order: int, inside: bool) -> np.ndarray:
         if self.method == "power":
@@ -730,7 +968,9 @@ def _de_boor(knots, points, degree, u, span) -> np.ndarray:
 class BSpline(_Pieces):
     """The B-spline curve ``P(u) = sum_i N_{i,degree}(u) P_i`` (de Boor's algorithm).
 
-    ``degree`` is any integer from 1 to len(points) - 1. Default ``knots``: clamped and uniform
+    ``degree`` is any integer from 1 to len(points) - 1 and at most ``MAX_BSPLINE_DEGREE``;
+    at most ``MAX_BSPLINE_POINTS`` points. Knot spans so short that a derivative could overflow
+    are refused (``ValueError``). Default ``knots``: clamped and uniform
     (degree + 1 zeros, equally spaced inner knots, degree + 1 ones), so the curve starts at
     ``P_0``, ends at ``P_n`` and ``u`` runs over [0, 1]. User ``knots``: len(points) + degree + 1
     non-decreasing numbers; ``u`` then runs over the domain ``[knots[degree], knots[n]]``
@@ -746,7 +986,12 @@ class BSpline(_Pieces):
         count = points2d.shape[0]
         if count < 2:
             raise ValueError(f"points needs at least 2 points; got {count}")
-        degree = check_integer("degree", degree, 1)
+        if count > MAX_BSPLINE_POINTS:
+            raise ValueError(
+                f"points has {count} points; a BSpline takes at most MAX_BSPLINE_POINTS = "
+                f"{MAX_BSPLINE_POINTS}"
+            )
+        degree = check_integer("degree", degree, 1, MAX_BSPLINE_DEGREE)
         if degree >= count:
             raise ValueError(
                 f"degree must be < len(points) = {count} (at most {count - 1}); "
@@ -758,10 +1003,11 @@ class BSpline(_Pieces):
         self.degree = degree
         self.knots = readonly(knots)
         self._points2d = points2d
-        self._basis_curve: BSpline | None = None
         breaks = np.unique(knots[degree : count + 1])
         spans = np.searchsorted(knots, breaks[:-1], "right") - 1
-        self._set_pieces(breaks, self._span_coefficients(breaks[:-1], spans))
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # checked next
+            coef = self._span_coefficients(breaks[:-1], spans)
+        self._set_pieces(breaks, coef)
 
     def _span_coefficients(self, starts: np.ndarray, spans: np.ndarray) -> np.ndarray:
         """Taylor coefficients P^(r)(start) / r! of every knot span, shape (degree+1, d, nseg)."""
@@ -778,13 +1024,50 @@ class BSpline(_Pieces):
 
     def basis(self, u: ArrayLike) -> np.ndarray:
         """The basis functions ``N_{i,degree}(u)``: shape ``(len(points),)`` for a scalar u,
-        ``(m, len(points))`` for u of shape (m,). They sum to 1 on the domain."""
-        if self._basis_curve is None:
-            self._basis_curve = BSpline(np.eye(self._points2d.shape[0]), self.degree, self.knots)
-        return self._basis_curve(u)
+        ``(m, len(points))`` for u of shape (m,). They sum to 1 on the domain.
+
+        The Cox-de Boor recurrence for the ``degree + 1`` functions that are not zero at each u
+        (The NURBS Book, algorithm A2.2), vectorized over u: O(m degree^2) work.
+        """
+        count = self._points2d.shape[0]
+        query = as_float_array("u", u)
+        if query.ndim > 1:
+            raise ValueError(f"u must be a scalar or one-dimensional; got shape {query.shape}")
+        flat = check_parameter("u", np.atleast_1d(query), *self.domain)
+        knots, p = self.knots, self.degree
+        span = np.clip(np.searchsorted(knots, flat, "right") - 1, p, count - 1)
+        while True:  # u at the end of the domain belongs to the last non-empty span
+            empty = knots[span + 1] <= knots[span]
+            if not empty.any():
+                break
+            span = np.where(empty, span - 1, span)
+        values = np.zeros((flat.size, p + 1))
+        values[:, 0] = 1.0
+        left = np.empty((flat.size, p + 1))
+        right = np.empty((flat.size, p + 1))
+        for j in range(1, p + 1):
+            left[:, j] = flat - knots[span + 1 - j]
+            right[:, j] = knots[span + j] - flat
+            saved = np.zeros(flat.size)
+            for r in range(j):
+                temp = values[:, r] / (right[:, r + 1] + left[:, j - r])
+                values[:, r] = saved + right[:, r + 1] * temp
+                saved = left[:, j - r] * temp
+            values[:, j] = saved
+        out = np.zeros((flat.size, count))
+        columns = span[:, None] - p + np.arange(p + 1)
+        np.put_along_axis(out, columns, values, axis=1)
+        return out[0] if query.ndim == 0 else out
 
     def _describe(self) -> str:
         return f"degree {self.degree}, points shape {self.points.shape}, {self.knots.size} knots"
+
+
+#: Highest B-spline degree: a lesson uses degrees 1 to about 5 (construction costs
+#: O(degree^3) per knot span).
+MAX_BSPLINE_DEGREE = 20
+#: Most B-spline control points (a lesson drags a few dozen).
+MAX_BSPLINE_POINTS = 5000
 
 
 # --------------------------------------------------------------------------------------------
@@ -801,7 +1084,7 @@ def _power_row(u: np.ndarray, order: int) -> np.ndarray:
     """The order-th derivative of [u^3, u^2, u, 1], shape (..., 4)."""
     powers = np.array([3, 2, 1, 0])
     factor = np.ones(4)
-    for j in range(order):
+    for j in range(min(order, 4)):  # zero beyond order 3 (also for order = 10**400)
         factor = factor * (powers - j)
     exponent = np.maximum(powers - order, 0)
     return factor * u[..., None] ** exponent
@@ -819,9 +1102,11 @@ def hermite_basis(u: ArrayLike) -> np.ndarray:
 def hermite_basis_derivative(u: ArrayLike, order: int = 1) -> np.ndarray:
     """The ``order``-th u-derivative of ``[H0, H1, H2, H3]``, shape ``u.shape + (4,)``;
     zero beyond order 3."""
-    order = check_integer("order", order, 0)
+    order = min(check_integer("order", order, 0), 4)  # zero beyond order 3
     u = check_finite("u", as_float_array("u", u))
-    return _power_row(u, order) @ _HERMITE_COLUMNS
+    with np.errstate(over="ignore", invalid="ignore"):  # checked next
+        basis = _power_row(u, order) @ _HERMITE_COLUMNS
+    return check_result("the Hermite basis", basis, "u too large")
 
 
 def hermite_matrix() -> np.ndarray:

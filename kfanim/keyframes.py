@@ -25,7 +25,11 @@ from its tracks "position" p (3 values), "orientation" R and "scale" s (1 value:
 per object axis, applied in the object frame before the rotation). A missing track means p = 0,
 R = I, s = 1. Every other track is an extra avar, read with ``avars(t)``.
 
-The JSON file (``save_animation``, ``load_animation``) is described in docs/animation-format.md.
+The JSON file (``save_animation``, ``load_animation``) is described in the README's "Animation
+file format". Tracks, animations and files are validated whole when they are made, including the
+curves and poses they imply: limits a lesson never reaches (``MAX_KEY_TIME``, ``MAX_KEYS``, ...,
+listed there) are checked before the work they would cost, and a track whose curve could leave
+the float range is refused; so evaluating a valid track gives finite numbers.
 """
 
 from __future__ import annotations
@@ -64,7 +68,31 @@ FORMAT = "kfanim-animation"
 VERSION = 1
 UNITS = {"time": "s", "angle": "rad", "length": "m"}
 DEFAULT_MAX_BYTES = 5 * 1024 * 1024
-MAX_FRAMES = 10_000_000
+
+# Limits that a lesson never reaches; beyond them a track, an animation or a file is refused
+# (KeyframeError), checked before the work they would cost. The README's format section lists them.
+#: Key times are seconds in [0, MAX_KEY_TIME] (one day).
+MAX_KEY_TIME = 86_400.0
+#: Frames per second are in [MIN_FPS, MAX_FPS].
+MIN_FPS = 0.001
+MAX_FPS = 10_000.0
+#: ``frame_times`` and ``sample`` give at most MAX_FRAMES frames ...
+MAX_FRAMES = 1_000_000
+#: ... and ``sample`` at most this many numbers: frames x (16 pose entries + all track values).
+MAX_SAMPLE_NUMBERS = 10_000_000
+MAX_TRACKS = 100
+MAX_KEYS = 10_000
+#: Numbers per key value (d).
+MAX_VALUES_PER_KEY = 64
+#: The interpolations whose cost grows faster than the number of keys have tighter limits.
+MAX_POLYNOMIAL_TRACK_KEYS = 64
+MAX_BEZIER_TRACK_KEYS = 64
+MAX_BSPLINE_TRACK_DEGREE = 15
+#: Characters of a track's or the animation's name.
+MAX_NAME_LENGTH = 256
+#: Key values, and every value a track's curve can take, stay within +-MAX_MAGNITUDE, so that
+#: sums and differences of them (tangents, poses) cannot overflow.
+MAX_MAGNITUDE = 1e300
 #: A key closer than this (seconds) to an existing key replaces it in ``Track.with_key``.
 KEY_TIME_TOLERANCE = 1e-9
 
@@ -142,6 +170,19 @@ def _num(x) -> str:
     return repr(float(x))
 
 
+def _show(x, limit: int = 60) -> str:
+    """``repr(x)`` cut to ``limit`` characters; a huge integer by its number of digits."""
+    if isinstance(x, int) and not isinstance(x, bool) and x.bit_length() > 200:
+        if x.bit_length() < 14_000:  # within str()'s limit of 4300 digits
+            return f"an integer of {len(str(abs(x)))} digits"
+        return f"an integer of about {int(x.bit_length() * math.log10(2)) + 1} digits"
+    try:
+        text = repr(x)
+    except ValueError:  # an object whose repr refuses (e.g. an integer beyond str's limit)
+        text = f"a {type(x).__name__}"
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
 def _describe(x) -> str:
     """A JSON-ish name of a value's type, for messages."""
     if x is None:
@@ -149,21 +190,79 @@ def _describe(x) -> str:
     if isinstance(x, bool):
         return "true" if x else "false"
     if isinstance(x, str):
-        return f"the text {x[:40]!r}"
+        return f"the text {_show(x[:40])}"
     if isinstance(x, Mapping):
         return "an object"
     if isinstance(x, list | tuple):
         return f"a list of {len(x)}"
     if isinstance(x, _NonFinite):
         return x.text
-    return f"{type(x).__name__} {x!r:.40}"
+    return f"{type(x).__name__} {_show(x, 40)}"
+
+
+_REAL_TYPES = (int, float, np.integer, np.floating)
+
+
+def _real(value, where: _Where, field: str) -> float:
+    """One number of the file or an option: a real number (never true/false), finite and within
+    the float range (a JSON integer literal of 400 digits is not)."""
+    if isinstance(value, _NonFinite):
+        raise where.error(field, f"= {value.text}; numbers must be finite (no NaN or Infinity)")
+    if isinstance(value, bool | np.bool_) or not isinstance(value, _REAL_TYPES):
+        raise where.error(field, f"must be a number; got {_describe(value)}")
+    try:
+        number = float(value)
+    except OverflowError:
+        number = math.inf
+    if not math.isfinite(number):
+        shown = _show(value) if isinstance(value, int) else _num(number)
+        raise where.error(field, f"= {shown} is not a finite number")
+    return number
+
+
+def _holds_bool(items, depth: int = 0) -> bool:
+    """Whether a (nested) list holds True/False, which numpy would quietly turn into 1/0."""
+    for x in items:
+        if isinstance(x, bool | np.bool_):
+            return True
+        if isinstance(x, list | tuple) and depth < 3 and _holds_bool(x, depth + 1):
+            return True
+    return False
 
 
 def _as_array(value, where: _Where, field: str) -> np.ndarray:
+    if isinstance(value, list | tuple) and _holds_bool(value):
+        raise where.error(field, f"must be real numbers, not True/False; got {_show(value)}")
     try:
-        return as_float_array(field, value)
+        with np.errstate(all="ignore"):
+            return as_float_array(field, value)
     except ValueError as exc:  # "<field> must be ...; got ...": say it for this track
         raise where.error(field, str(exc).removeprefix(f"{field} ")) from None
+    except (OverflowError, TypeError):
+        raise where.error(
+            field, f"must be numbers within the float range; got {_show(value)}"
+        ) from None
+
+
+def _check_text(value, where: _Where, field: str, nonempty: bool) -> str:
+    """A name: text (non-empty if asked), at most MAX_NAME_LENGTH characters, and text that
+    UTF-8 can hold (no lone surrogates such as the JSON escape "\\ud800"), so it can be saved."""
+    what = "a non-empty text" if nonempty else "a text"
+    if not isinstance(value, str) or (nonempty and not value.strip()):
+        raise where.error(field, f"must be {what}; got {_describe(value)}")
+    if len(value) > MAX_NAME_LENGTH:
+        raise where.error(
+            field, f"has {len(value):,} characters; at most MAX_NAME_LENGTH = {MAX_NAME_LENGTH}"
+        )
+    try:
+        value.encode("utf-8")
+    except UnicodeEncodeError as exc:
+        raise where.error(
+            field,
+            f"= {_show(value)} holds a lone surrogate {value[exc.start]!r} at position "
+            f"{exc.start}; names must be text that UTF-8 can hold",
+        ) from None
+    return value
 
 
 def _first_nonfinite(array: np.ndarray) -> tuple[int, ...] | None:
@@ -181,16 +280,16 @@ def _index_text(index: tuple[int, ...]) -> str:
 # checks of a track's parts
 # --------------------------------------------------------------------------------------------
 def _check_name(name, where: _Where) -> str:
-    if not isinstance(name, str) or not name.strip():
-        raise where.error("name", f"must be a non-empty text; got {_describe(name)}")
-    return name
+    return _check_text(name, where, "name", nonempty=True)
 
 
 def _check_kind(kind, name: str, where: _Where) -> str:
     if kind is None:
         return "orientation" if name == "orientation" else "vector"
-    if kind not in KINDS:
-        raise where.error("kind", f"= {kind!r} is not a track kind; use 'vector' or 'orientation'")
+    if not isinstance(kind, str) or kind not in KINDS:
+        raise where.error(
+            "kind", f"= {_show(kind)} is not a track kind; use 'vector' or 'orientation'"
+        )
     return kind
 
 
@@ -198,14 +297,39 @@ def _check_interpolation(interpolation, kind: str, where: _Where) -> str:
     if interpolation is None:
         return _DEFAULT_INTERPOLATION[kind]
     allowed = Track.INTERPOLATIONS[kind]
-    if interpolation not in allowed:
+    if not isinstance(interpolation, str) or interpolation not in allowed:
         names = ", ".join(repr(a) for a in allowed)
         raise where.error(
             "interpolation",
-            f"= {interpolation!r} is not known for {'an' if kind == 'orientation' else 'a'} "
+            f"= {_show(interpolation)} is not known for {'an' if kind == 'orientation' else 'a'} "
             f"{kind} track; use one of {names}",
         )
     return interpolation
+
+
+def _max_keys(interpolation: str | None) -> tuple[int, str]:
+    if interpolation == "polynomial":
+        return MAX_POLYNOMIAL_TRACK_KEYS, "MAX_POLYNOMIAL_TRACK_KEYS"
+    if interpolation == "bezier":
+        return MAX_BEZIER_TRACK_KEYS, "MAX_BEZIER_TRACK_KEYS"
+    return MAX_KEYS, "MAX_KEYS"
+
+
+def _check_key_count(count: int, interpolation: str | None, where: _Where) -> None:
+    """At most MAX_KEYS keys, fewer for the interpolations whose cost grows faster than n."""
+    limit, name = _max_keys(interpolation)
+    if count > limit:
+        kind = f"a {interpolation!r} track" if interpolation is not None else "a track"
+        raise where.error("times", f"has {count:,} keys; {kind} has at most {name} = {limit:,}")
+
+
+def _check_width(width: int, where: _Where) -> None:
+    if width > MAX_VALUES_PER_KEY:
+        raise where.error(
+            "values[0]",
+            f"has {width:,} numbers; a key value has at most MAX_VALUES_PER_KEY = "
+            f"{MAX_VALUES_PER_KEY}",
+        )
 
 
 def _check_key_times(times, where: _Where) -> np.ndarray:
@@ -222,6 +346,13 @@ def _check_key_times(times, where: _Where) -> np.ndarray:
         raise where.error(
             f"times[{i}]",
             f"= {_num(t[i])} is negative; key times are seconds from the start (>= 0)",
+        )
+    if (t > MAX_KEY_TIME).any():
+        i = int(np.argmax(t > MAX_KEY_TIME))
+        raise where.error(
+            f"times[{i}]",
+            f"= {_num(t[i])} is too late; key times are at most MAX_KEY_TIME = "
+            f"{MAX_KEY_TIME:g} s (one day)",
         )
     steps = np.diff(t)
     if (steps < KEY_TIME_TOLERANCE).any():
@@ -252,6 +383,7 @@ def _check_key_values(values, count: int, kind: str, where: _Where) -> np.ndarra
     v = v[:, None] if flat else v
     if v.shape[1] == 0:
         raise where.error("values[0]", "is empty; a key value needs at least one number")
+    _check_width(v.shape[1], where)
     if kind == "orientation" and v.shape[1] != 3:
         raise where.error(
             "values[0]",
@@ -265,19 +397,14 @@ def _check_key_values(values, count: int, kind: str, where: _Where) -> np.ndarra
 
 
 def _option_number(options: Mapping, key: str, where: _Where, default: float) -> float:
-    value = options.get(key, default)
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
-        raise where.error(f"options.{key}", f"must be a number; got {_describe(value)}")
-    if not math.isfinite(value):
-        raise where.error(f"options.{key}", f"= {_num(value)} is not finite")
-    return float(value)
+    return _real(options.get(key, default), where, f"options.{key}")
 
 
 def _option_choice(options: Mapping, key: str, where: _Where, default: str, choices) -> str:
     value = options.get(key, default)
-    if value not in choices:
+    if not isinstance(value, str) or value not in choices:
         names = ", ".join(repr(c) for c in choices)
-        raise where.error(f"options.{key}", f"= {value!r} is not allowed; use one of {names}")
+        raise where.error(f"options.{key}", f"= {_show(value)} is not allowed; use one of {names}")
     return value
 
 
@@ -296,12 +423,26 @@ def _check_tangents(value, values: np.ndarray, where: _Where) -> list:
         raise where.error(
             f"options.tangents{_index_text(bad)}", f"= {_num(tangents[bad])} is not finite"
         )
+    big = np.abs(tangents) > MAX_MAGNITUDE
+    if big.any():
+        index = tuple(int(i) for i in np.argwhere(big)[0])
+        raise where.error(
+            f"options.tangents{_index_text(index)}",
+            f"= {_num(tangents[index])} is too large; tangents are at most "
+            f"MAX_MAGNITUDE = {MAX_MAGNITUDE:g} in size",
+        )
     return tangents.tolist()
 
 
 def _check_degree(value, count: int, where: _Where) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
         raise where.error("options.degree", f"must be an integer >= 1; got {_describe(value)}")
+    if value > MAX_BSPLINE_TRACK_DEGREE:
+        raise where.error(
+            "options.degree",
+            f"= {_show(value)} is too high; "
+            f"at most MAX_BSPLINE_TRACK_DEGREE = {MAX_BSPLINE_TRACK_DEGREE}",
+        )
     if count > 1 and value >= count:
         raise where.error(
             "options.degree",
@@ -321,8 +462,10 @@ def _check_options(options, interpolation: str, kind: str, values: np.ndarray, w
         if key not in allowed:
             takes = ", ".join(allowed) if allowed else "no options"
             raise where.error(
-                "options", f"has an unknown key {key!r}; {interpolation!r} takes {takes}"
+                "options", f"has an unknown key {_show(key)}; {interpolation!r} takes {takes}"
             )
+        if options[key] is None:  # one rule for every optional field: null is never a value
+            raise where.error(f"options.{key}", "is null; leave the option out to get its default")
     result: dict[str, Any] = {}
     if kind == "orientation":
         result["order"] = _option_choice(options, "order", where, "xyz", ROTATION_ORDERS)
@@ -425,6 +568,123 @@ class _Orientation:
 
 
 # --------------------------------------------------------------------------------------------
+# what a track builds must be finite: checked when it is made
+# --------------------------------------------------------------------------------------------
+_LOCAL = ("linear", "hermite", "catmull-rom", "kochanek-bartels")
+
+
+def _check_built(track: Track, where: _Where) -> None:
+    """Refuse a track whose curve can leave +-MAX_MAGNITUDE or is not finite where probed.
+
+    Linear, Bezier, B-spline and orientation tracks stay within their key values (convex
+    combinations); a cubic Hermite segment within ``max|P_i|, |P_i+1| + dt/4 (|m_i| + |m_i+1|)``
+    (|H0|, |H1| <= 1, |H2|, |H3| <= 4/27); a polynomial within ``sum_j |P_j| prod_k T/|t_j - t_k|``
+    (the Lagrange basis on [t_0, t_n], T = t_n - t_0). Then the track is evaluated at its keys
+    and between them (a polynomial also just after each key), which catches what rounding inside
+    a curve does; the evaluations of a track check their results again (``_finite``).
+    """
+    values, curve, times = track._values, track._curve, track._times
+    with np.errstate(all="ignore"):
+        if curve is not None and track._interpolation in _LOCAL:  # tangents first: the cause
+            _check_segments(track, where)
+    big = np.abs(values) > MAX_MAGNITUDE
+    if big.any():
+        i, j = (int(k) for k in np.argwhere(big)[0])
+        index = f"[{i}]" if track.dimension == 1 else f"[{i}][{j}]"
+        raise where.error(
+            f"values{index}",
+            f"= {_num(values[i, j])} is too large; key values are at most MAX_MAGNITUDE = "
+            f"{MAX_MAGNITUDE:g} in size",
+        )
+    with np.errstate(all="ignore"):
+        if curve is not None and track._interpolation == "polynomial":
+            _check_polynomial(times, values, where)
+        middles = (times[:-1] + times[1:]) / 2
+        if track._kind == "orientation":  # rotations of key angles: the lerp between them
+            probe = middles if times.size > 1 else times
+        elif track._interpolation == "polynomial":  # barycentric: also just after each key
+            probe = np.concatenate([times, np.nextafter(times[:-1], np.inf), middles])
+        else:
+            probe = np.concatenate([times, middles])
+        try:
+            if track._kind == "vector":
+                result = np.abs(track._values_at(probe))
+            else:
+                angles, matrices = track._orientation.angles(probe)
+                result = np.abs(np.hstack([angles, matrices.reshape(probe.size, 9)]))
+        except KeyframeError:  # the guard of _values_at: a value beyond the float range
+            result = np.full((probe.size, 1), np.inf)
+        except (ValueError, ArithmeticError) as exc:
+            raise where.error(
+                "values",
+                f"cannot be interpolated by {track._interpolation!r}: {exc or type(exc).__name__}",
+            ) from None
+    over = ~(result.reshape(probe.size, -1) <= MAX_MAGNITUDE).all(axis=1)  # NaN too
+    if over.any():
+        at = float(probe[int(np.argmax(over))])
+        raise where.error(
+            "values",
+            f"are too large for these key times: the {track._interpolation!r} curve through them "
+            f"is not finite (or beyond {MAX_MAGNITUDE:g}) at t = {at!r}",
+        )
+
+
+def _check_segments(track: Track, where: _Where) -> None:
+    """The tangents of a cubic (or linear) track are finite and its segments stay bounded."""
+    curve, n = track._curve, len(track)
+    outgoing = getattr(curve, "outgoing_tangents", None)
+    incoming = getattr(curve, "incoming_tangents", None)
+    if outgoing is None or incoming is None:
+        return
+    outgoing = np.asarray(outgoing, dtype=float).reshape(n, -1)
+    incoming = np.asarray(incoming, dtype=float).reshape(n, -1)
+    bad = ~(np.isfinite(outgoing) & np.isfinite(incoming)).all(axis=1)
+    given = "tangents" in track._options
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise where.error(
+            "values" if not given else f"options.tangents[{i}]",
+            f"are too large for these key times: the tangent at key {i} overflows"
+            if not given
+            else "makes the curve overflow",
+        )
+    values, dt = track._values, np.diff(track._times)[:, None]
+    size = np.maximum(np.abs(values[:-1]), np.abs(values[1:]))
+    bound = size + dt / 4 * (np.abs(outgoing[:-1]) + np.abs(incoming[1:]))
+    worst = np.max(bound, axis=1)
+    over = ~(worst <= MAX_MAGNITUDE)
+    if over.any():
+        i = int(np.argmax(over))
+        raise where.error(
+            "values",
+            f"are too large for these key times: between key {i} and key {i + 1} the curve can "
+            f"reach {float(worst[i]):.3g}; at most MAX_MAGNITUDE = {MAX_MAGNITUDE:g}",
+        )
+
+
+def _check_polynomial(times: np.ndarray, values: np.ndarray, where: _Where) -> None:
+    """The polynomial through the keys stays within MAX_MAGNITUDE between t_0 and t_n."""
+    span = times[-1] - times[0]
+    gaps = np.abs(times[:, None] - times[None, :])
+    np.fill_diagonal(gaps, span)
+    log_basis = np.sum(np.log(span) - np.log(gaps), axis=1)  # log of prod_k T / |t_j - t_k|
+    size = np.max(np.abs(values), axis=1)
+    used = size > 0
+    if not used.any():
+        return
+    terms = log_basis[used] + np.log(size[used])
+    top = float(np.max(terms))
+    log_bound = top + math.log(float(np.sum(np.exp(terms - top))))
+    if not log_bound <= math.log(MAX_MAGNITUDE):
+        raise where.error(
+            "values",
+            f"are too large for these key times: the polynomial through them can reach about "
+            f"1e{log_bound / math.log(10):.0f} between the keys; at most MAX_MAGNITUDE = "
+            f"{MAX_MAGNITUDE:g} (use fewer keys, or keys further apart)",
+        )
+
+
+# --------------------------------------------------------------------------------------------
 # Track
 # --------------------------------------------------------------------------------------------
 class Track:
@@ -455,7 +715,7 @@ class Track:
         kind: str | None = None,
         options: Mapping | None = None,
     ):
-        where = _Where(f"track {name!r}" if isinstance(name, str) else "track")
+        where = _Where(f"track {_show(name)}" if isinstance(name, str) else "track")
         self._setup(name, times, values, interpolation, kind, options, where)
 
     @classmethod
@@ -470,28 +730,31 @@ class Track:
         self._kind = _check_kind(kind, self._name, where)
         self._interpolation = _check_interpolation(interpolation, self._kind, where)
         self._times = readonly(_check_key_times(times, where))
+        _check_key_count(self._times.size, self._interpolation, where)
         self._values = readonly(_check_key_values(values, self._times.size, self._kind, where))
         self._options = _check_options(
             options, self._interpolation, self._kind, self._values, where
         )
         try:
-            if self._kind == "vector":
-                self._curve = _vector_curve(
-                    self._interpolation, self._times, self._values, self._options
-                )
-                self._orientation = None
-            else:
-                self._curve = None
-                self._orientation = _Orientation(
-                    self._times, self._values, self._interpolation, self._options
-                )
+            with np.errstate(all="ignore"):
+                if self._kind == "vector":
+                    self._curve = _vector_curve(
+                        self._interpolation, self._times, self._values, self._options
+                    )
+                    self._orientation = None
+                else:
+                    self._curve = None
+                    self._orientation = _Orientation(
+                        self._times, self._values, self._interpolation, self._options
+                    )
         except KeyframeError:
             raise
-        except ValueError as exc:
+        except (ValueError, ArithmeticError) as exc:  # overflow in a curve's construction
             raise where.error(
-                "interpolation",
-                f"= {self._interpolation!r} cannot be built from these keys: {exc}",
-            ) from exc
+                "values",
+                f"cannot be interpolated by {self._interpolation!r}: {exc or type(exc).__name__}",
+            ) from None
+        _check_built(self, where)
 
     # -- the data -------------------------------------------------------------------------
     @property
@@ -564,38 +827,75 @@ class Track:
         """
         self._require_orientation("matrices")
         flat, shape = _query(t)
-        return self._orientation.matrices(flat).reshape(*shape, 3, 3)
+        return self._matrices_at(flat).reshape(*shape, 3, 3)
 
     def derivative(self, t: ArrayLike, order: int = 1) -> np.ndarray:
-        """d^order P / dt^order of a vector track (zero outside the keys, where it holds)."""
+        """d^order P / dt^order of a vector track (zero outside the keys, where it holds).
+
+        ``KeyframeError`` for an order that is not a whole number >= 0 and where the derivative
+        is beyond the float range (a high order over short key intervals).
+        """
         if self._kind != "vector":
             raise KeyframeError(
                 f"track {self._name!r}: derivative() needs a vector track; this one is "
                 f"an orientation track",
                 source=f"track {self._name!r}",
             )
+        where = _Where(f"track {self._name!r}")
+        if isinstance(order, bool) or not isinstance(order, int | np.integer) or order < 0:
+            raise where.error("order", f"must be a whole number >= 0; got {_describe(order)}")
         flat, shape = _query(t)
         d = self.dimension
-        if self._curve is None:
+        above_every_degree = max(
+            MAX_POLYNOMIAL_TRACK_KEYS, MAX_BEZIER_TRACK_KEYS
+        )  # degrees are below it
+        if self._curve is None or order >= above_every_degree:
             return np.zeros((*shape, d))
-        if self._interpolation not in ("bezier", "bspline"):
-            return self._curve.derivative(flat, order).reshape(*shape, d)
-        span = self.end - self.start
-        u = np.clip((flat - self.start) / span, 0.0, 1.0)
-        result = self._curve.derivative(u, order) / span**order
-        inside = (flat >= self.start) & (flat <= self.end)
-        return np.where(inside[:, None], result, 0.0).reshape(*shape, d)
+        try:
+            with np.errstate(all="ignore"):
+                if self._interpolation not in ("bezier", "bspline"):
+                    result = self._curve.derivative(flat, int(order))
+                else:
+                    span = self.end - self.start
+                    u = np.clip((flat - self.start) / span, 0.0, 1.0)
+                    scale = np.float64(span) ** min(int(order), 10_000)
+                    result = self._curve.derivative(u, int(order)) / scale
+                    inside = (flat >= self.start) & (flat <= self.end)
+                    result = np.where(inside[:, None], result, 0.0)
+        except (ValueError, ArithmeticError) as exc:
+            raise where.error("order", f"= {_show(order)}: {exc or type(exc).__name__}") from None
+        result = np.asarray(result, dtype=float).reshape(flat.size, d)
+        return _finite(result, where.source, f"derivative of order {order}", flat).reshape(
+            *shape, d
+        )
 
     def _values_at(self, t: np.ndarray) -> np.ndarray:
-        """(m, d) for a flat, finite t (m,)."""
+        """(m, d) for a flat, finite t (m,); never NaN or infinity (else KeyframeError)."""
         if self._kind == "orientation":
-            return self._orientation.angles(t)[0]
+            return self._angles_and_matrices(t)[0]
         if self._curve is None:
             return np.broadcast_to(self._values[0], (t.size, self.dimension)).copy()
-        if self._interpolation in ("bezier", "bspline"):
-            u = np.clip((t - self.start) / (self.end - self.start), 0.0, 1.0)
-            return self._curve(u)
-        return self._curve(t)
+        with np.errstate(all="ignore"):
+            if self._interpolation in ("bezier", "bspline"):
+                u = np.clip((t - self.start) / (self.end - self.start), 0.0, 1.0)
+                result = self._curve(u)
+            else:
+                result = self._curve(t)
+        result = np.asarray(result, dtype=float).reshape(t.size, self.dimension)
+        return _finite(result, f"track {self._name!r}", "value", t)
+
+    def _angles_and_matrices(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        with np.errstate(all="ignore"):
+            angles, matrices = self._orientation.angles(t)
+        _finite(matrices.reshape(t.size, 9), f"track {self._name!r}", "rotation", t)
+        return _finite(angles, f"track {self._name!r}", "angles", t), matrices
+
+    def _matrices_at(self, t: np.ndarray) -> np.ndarray:
+        with np.errstate(all="ignore"):
+            matrices = self._orientation.matrices(t)
+        return _finite(matrices.reshape(t.size, 9), f"track {self._name!r}", "rotation", t).reshape(
+            t.size, 3, 3
+        )
 
     def _require_orientation(self, what: str) -> None:
         if self._kind != "orientation":
@@ -634,7 +934,13 @@ class Track:
         where = _Where(f"track {self._name!r}")
         value = _as_array(time, where, what)
         if value.ndim != 0 or not math.isfinite(float(value)) or float(value) < 0:
-            raise where.error(what, f"must be one finite number >= 0 (seconds); got {time!r}")
+            raise where.error(what, f"must be one finite number >= 0 (seconds); got {_show(time)}")
+        if float(value) > MAX_KEY_TIME:
+            raise where.error(
+                what,
+                f"= {_show(time)} is too late; key times are at most MAX_KEY_TIME = "
+                f"{MAX_KEY_TIME:g} s (one day)",
+            )
         return float(value)
 
     def _index(self, index, what: str = "index") -> int:
@@ -721,7 +1027,7 @@ class Track:
 
         Switching to "hermite" without ``tangents`` gives the Catmull-Rom tangents.
         """
-        if name not in _OPTION_KEYS:
+        if not isinstance(name, str) or name not in _OPTION_KEYS:
             _check_interpolation(name, self._kind, _Where(f"track {self._name!r}"))
         kept = {k: v for k, v in self._options.items() if k in _OPTION_KEYS[name]}
         return self._replace(interpolation=name, options={**kept, **options})
@@ -770,8 +1076,27 @@ class Track:
 
 def _query(t: ArrayLike) -> tuple[np.ndarray, tuple]:
     """A flat, finite float array of times and the shape to give results."""
-    query = check_finite("t", as_float_array("t", t))
+    if isinstance(t, list | tuple) and _holds_bool(t):
+        raise ValueError(f"t must be real numbers, not True/False; got {_show(t)}")
+    try:
+        query = check_finite("t", as_float_array("t", t))
+    except OverflowError:
+        raise ValueError(f"t must be numbers within the float range; got {_show(t)}") from None
     return query.ravel(), query.shape
+
+
+def _finite(result: np.ndarray, source: str, what: str, t: np.ndarray) -> np.ndarray:
+    """``result`` (m, ...) for the times ``t`` (m,), or ``KeyframeError`` if any is not finite.
+
+    Tracks are checked when they are made, so this is a guard: never NaN from finite input.
+    """
+    bad = ~np.isfinite(result)
+    if bad.any():
+        at = float(t[int(np.argwhere(bad.reshape(t.size, -1).any(axis=1))[0][0])])
+        raise KeyframeError(
+            f"{source}: the {what} at t = {at!r} is beyond the float range", source=source
+        )
+    return result
 
 
 def _wrap_near(angles: np.ndarray, reference: np.ndarray) -> np.ndarray:
@@ -834,11 +1159,22 @@ def _check_pose_track(track: Track, where: _Where) -> None:
 
 
 def _check_fps(fps, where: _Where, field: str | None = "fps") -> float:
-    if isinstance(fps, bool) or not isinstance(fps, int | float | np.integer | np.floating):
+    if isinstance(fps, bool | np.bool_) or not isinstance(fps, _REAL_TYPES):
         raise where.error(field, f"must be a number of frames per second; got {_describe(fps)}")
-    if not (math.isfinite(fps) and fps > 0):
-        raise where.error(field, f"= {_num(fps)} must be a finite number > 0 (frames per second)")
-    return float(fps)
+    try:
+        number = float(fps)
+    except OverflowError:
+        number = math.inf
+    if not (math.isfinite(number) and number > 0):
+        shown = _show(fps) if isinstance(fps, int) and number == math.inf else _num(number)
+        raise where.error(field, f"= {shown} must be a finite number > 0 (frames per second)")
+    if not MIN_FPS <= number <= MAX_FPS:
+        raise where.error(
+            field,
+            f"= {_num(number)} is out of range; frames per second are in [MIN_FPS, MAX_FPS] = "
+            f"[{MIN_FPS:g}, {MAX_FPS:g}]",
+        )
+    return number
 
 
 class Animation:
@@ -856,9 +1192,7 @@ class Animation:
         self._setup(tracks, fps, name, _Where("animation"))
 
     def _setup(self, tracks, fps, name, where: _Where) -> None:
-        if not isinstance(name, str):
-            raise where.error("name", f"must be a text; got {_describe(name)}")
-        self._name = name
+        self._name = _check_text(name, where, "name", nonempty=False)
         self._fps = _check_fps(fps, where)
         if isinstance(tracks, str) or not isinstance(tracks, Mapping | Iterable):
             raise where.error(
@@ -868,8 +1202,12 @@ class Animation:
         items = (
             list(tracks.items())
             if isinstance(tracks, Mapping)
-            else [(None, track) for track in tracks]
+            else [(None, track) for track in itertools.islice(tracks, MAX_TRACKS + 1)]
         )
+        if len(items) > MAX_TRACKS:
+            raise where.error(
+                "tracks", f"has more than {MAX_TRACKS} tracks; at most MAX_TRACKS = {MAX_TRACKS}"
+            )
         checked: dict[str, Track] = {}
         for key, track in items:
             label = f"tracks[{key!r}]" if key is not None else f"tracks[{len(checked)}]"
@@ -913,20 +1251,30 @@ class Animation:
         return self._tracks[name]
 
     def __contains__(self, name) -> bool:
-        return name in self._tracks
+        return isinstance(name, str) and name in self._tracks
 
-    def frame_times(self, fps: float | None = None) -> np.ndarray:
-        """Frame times ``k / fps`` for k = 0 .. F-1, F = ceil(duration * fps) (at least 1).
+    def frame_count(self, fps: float | None = None) -> int:
+        """F = ceil(duration * fps) (at least 1): the number of frames ``frame_times`` gives.
 
-        A 6 s animation at 30 fps has 180 frames, the last at 5.967 s: the frame at the end
-        time would begin the next loop.
+        Always a modest whole number (key times <= MAX_KEY_TIME, fps <= MAX_FPS), so a slider
+        can use ``frame_count() - 1`` as its last frame; ``frame_times`` and ``sample`` refuse
+        more than MAX_FRAMES.
         """
         fps = self._fps if fps is None else _check_fps(fps, _Where("sample"))
-        count = max(1, math.ceil(self.duration * fps * (1.0 - 1e-12)))
+        return max(1, math.ceil(self.duration * fps * (1.0 - 1e-12)))
+
+    def frame_times(self, fps: float | None = None) -> np.ndarray:
+        """Frame times ``k / fps`` for k = 0 .. F-1, F = ``frame_count(fps)``.
+
+        A 6 s animation at 30 fps has 180 frames, the last at 5.967 s: the frame at the end
+        time would begin the next loop. More than MAX_FRAMES frames raise ``KeyframeError``.
+        """
+        fps = self._fps if fps is None else _check_fps(fps, _Where("sample"))
+        count = self.frame_count(fps)
         if count > MAX_FRAMES:
             raise KeyframeError(
-                f"sample: fps = {fps!r} gives {count} frames for {self.duration:g} s; at most "
-                f"{MAX_FRAMES}",
+                f"sample: fps = {fps!r} gives {count:,} frames for {self.duration:g} s; at most "
+                f"MAX_FRAMES = {MAX_FRAMES:,}",
                 source="sample",
                 field="fps",
             )
@@ -937,7 +1285,8 @@ class Animation:
         """The 4x4 pose ``[[R(t) @ diag(s(t)), p(t)], [0, 0, 0, 1]]``: (4, 4) or t.shape+(4, 4)."""
         flat, shape = _query(t)
         values, matrices = self._evaluate(flat, POSE_TRACKS, angles=False)
-        return self._compose(flat.size, values, matrices).reshape(*shape, 4, 4)
+        poses = _finite(self._compose(flat.size, values, matrices), "animation", "pose", flat)
+        return poses.reshape(*shape, 4, 4)
 
     def avars(self, t: ArrayLike) -> dict[str, np.ndarray]:
         """Every track's value at ``t`` by name: (d,) or t.shape + (d,) each."""
@@ -948,11 +1297,23 @@ class Animation:
     def sample(self, fps: float | None = None) -> Samples:
         """Every frame at once (``frame_times(fps)``; default the animation's fps).
 
-        Each track is evaluated in one vectorized call for all frames.
+        Each track is evaluated in one vectorized call for all frames. ``KeyframeError`` for
+        more than MAX_FRAMES frames or MAX_SAMPLE_NUMBERS numbers (frames x (16 + values)).
         """
-        times = self.frame_times(fps)
+        fps_value = self._fps if fps is None else _check_fps(fps, _Where("sample"))
+        width = 16 + sum(track.dimension for track in self._tracks.values())
+        times = self.frame_times(fps_value)  # at most MAX_FRAMES
+        count = times.size
+        if count * width > MAX_SAMPLE_NUMBERS:
+            raise KeyframeError(
+                f"sample: fps = {fps_value!r} gives {count:,} frames of {width} numbers for "
+                f"{self.duration:g} s; at most MAX_SAMPLE_NUMBERS = {MAX_SAMPLE_NUMBERS:,} in all",
+                source="sample",
+                field="fps",
+            )
         values, matrices = self._evaluate(times, tuple(self._tracks))
-        return Samples(times, self._compose(times.size, values, matrices), values)
+        poses = _finite(self._compose(times.size, values, matrices), "animation", "pose", times)
+        return Samples(times, poses, values)
 
     def _evaluate(self, t: np.ndarray, names, angles: bool = True):
         """Values by name (m, d) of the tracks ``names`` at a flat t (m,), and the orientation's
@@ -964,9 +1325,9 @@ class Animation:
             if track is None:
                 continue
             if name == "orientation" and angles:
-                values[name], matrices = track._orientation.angles(t)
+                values[name], matrices = track._angles_and_matrices(t)
             elif name == "orientation":
-                matrices = track._orientation.matrices(t)
+                matrices = track._matrices_at(t)
             else:
                 values[name] = track._values_at(t)
         return values, matrices
@@ -993,10 +1354,10 @@ class Animation:
 
     def without_track(self, name: str) -> Animation:
         """A new Animation without the track ``name``."""
-        if name not in self._tracks:
+        if not isinstance(name, str) or name not in self._tracks:
             known = ", ".join(repr(n) for n in self._tracks) or "none"
             raise KeyframeError(
-                f"animation: there is no track {name!r} to remove; tracks: {known}",
+                f"animation: there is no track {_show(name)} to remove; tracks: {known}",
                 source="animation",
                 field="tracks",
             )
@@ -1097,67 +1458,92 @@ def _check_object(value, where: _Where, field: str | None, allowed, required) ->
 
 
 def _json_number(value, where: _Where, field: str) -> float:
-    if isinstance(value, _NonFinite):
-        raise where.error(field, f"= {value.text}; numbers must be finite (no NaN or Infinity)")
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise where.error(field, f"must be a number; got {_describe(value)}")
-    try:
-        number = float(value)
-    except OverflowError:
-        raise where.error(field, "is too large a number") from None
-    if not math.isfinite(number):
-        raise where.error(field, f"= {value!r} is not a finite number")
-    return number
+    return _real(value, where, field)
 
 
-def _json_list(value, where: _Where, field: str) -> list:
+def _json_list(value, where: _Where, field: str, limit: int | None = None, name: str = "") -> list:
     if not isinstance(value, list | tuple):
         raise where.error(field, f"must be a list; got {_describe(value)}")
+    if limit is not None and len(value) > limit:
+        raise where.error(field, f"has {len(value):,} entries; at most {name} = {limit:,}")
     return value
 
 
-def _json_times(value, where: _Where) -> np.ndarray:
-    items = _json_list(value, where, "times")
-    return np.array([_json_number(x, where, f"times[{i}]") for i, x in enumerate(items)], float)
+def _json_numbers(items: list, where: _Where, field: str) -> np.ndarray:
+    """A flat list of JSON numbers as floats: one pass when all are plain finite numbers, else
+    the first bad one named (true/false, text, null, NaN, 1e999, an integer of 400 digits)."""
+    if all(type(x) is float or type(x) is int for x in items):
+        try:
+            array = np.array(items, dtype=float)
+        except OverflowError:
+            array = None
+        if array is not None and np.isfinite(array).all():
+            return array
+    return np.array([_real(x, where, f"{field}[{i}]") for i, x in enumerate(items)], float)
 
 
-def _json_values(value, where: _Where):
-    items = _json_list(value, where, "values")
+def _json_times(value, where: _Where, limit: int = MAX_KEYS, name: str = "MAX_KEYS"):
+    items = _json_list(value, where, "times", limit, name)
+    return _json_numbers(items, where, "times")
+
+
+def _json_values(
+    value, where: _Where, field: str = "values", limit: int = MAX_KEYS, name: str = "MAX_KEYS"
+):
+    items = _json_list(value, where, field, limit, name)
     if not items:
         return np.zeros((0, 1))
     if not isinstance(items[0], list | tuple):
-        return np.array(
-            [_json_number(x, where, f"values[{i}]") for i, x in enumerate(items)], float
-        )
+        return _json_numbers(items, where, field)
     width = len(items[0])
+    _check_width(width, where)
+    plain = all(type(row) is list and len(row) == width for row in items) and all(
+        type(x) is float or type(x) is int for row in items for x in row
+    )
+    if plain:  # the common case in one pass; else the first bad entry is named below
+        try:
+            array = np.array(items, dtype=float).reshape(len(items), width)
+        except OverflowError:
+            array = None
+        if array is not None and np.isfinite(array).all():
+            return array
     rows = []
     for i, row in enumerate(items):
-        row = _json_list(row, where, f"values[{i}]")
+        row = _json_list(row, where, f"{field}[{i}]")
         if len(row) != width:
             raise where.error(
-                f"values[{i}]",
+                f"{field}[{i}]",
                 f"has {len(row)} numbers; every key of this track needs {width} (like "
-                f"{where.field('values[0]')})",
+                f"{where.field(f'{field}[0]')})",
             )
-        rows.append([_json_number(x, where, f"values[{i}][{j}]") for j, x in enumerate(row)])
+        rows.append(_json_numbers(row, where, f"{field}[{i}]"))
     return np.array(rows, float).reshape(len(rows), width)
+
+
+def _not_null(data: Mapping, key: str, where: _Where, what: str):
+    """An optional field: absent gives None (the default); null is never a value."""
+    if key in data and data[key] is None:
+        raise where.error(key, f"must be {what}; got null (leave the field out for the default)")
+    return data.get(key)
 
 
 def _json_track(data, where: _Where) -> Track:
     _check_object(data, where, None, _TRACK_FIELDS, _TRACK_REQUIRED)
     name = _check_name(data["name"], where)
-    kind = data.get("kind")
-    if kind is None and "kind" in data:
-        raise where.error("kind", "must be 'vector' or 'orientation'; got null")
-    interpolation = data.get("interpolation")
-    if interpolation is None and "interpolation" in data:
-        raise where.error("interpolation", "must be a text; got null")
-    options = data.get("options", {})
+    kind = _not_null(data, "kind", where, "'vector' or 'orientation'")
+    interpolation = _not_null(data, "interpolation", where, "a text")
+    options = _not_null(data, "options", where, "an object (a dict)")
+    kind = _check_kind(kind, name, where)
+    interpolation = _check_interpolation(interpolation, kind, where)
     if isinstance(options, Mapping):
         for key in getattr(options, "duplicate_keys", ()):
-            raise where.error("options", f"has the key {key!r} twice")
-    times = _json_times(data["times"], where)
-    values = _json_values(data["values"], where)
+            raise where.error("options", f"has the key {_show(key)} twice")
+        if interpolation == "hermite" and options.get("tangents") is not None:
+            tangents = _json_values(options["tangents"], where, "options.tangents")
+            options = {**options, "tangents": tangents}
+    limit, limit_name = _max_keys(interpolation)
+    times = _json_times(data["times"], where, limit, limit_name)
+    values = _json_values(data["values"], where, limit=limit, name=limit_name)
     return Track._checked(where, name, times, values, interpolation, kind, options)
 
 
@@ -1168,9 +1554,10 @@ def _check_format_and_version(data: Mapping, where: _Where) -> None:
             f"the field 'format' is missing; a kfanim animation file starts with "
             f'{{"format": "{FORMAT}", "version": {VERSION}, ...}}',
         )
-    if data["format"] != FORMAT:
+    if not (isinstance(data["format"], str) and data["format"] == FORMAT):
         raise where.error(
-            "format", f"= {data['format']!r} is not {FORMAT!r}; this is not a kfanim animation"
+            "format",
+            f"= {_show(data['format'])} is not {FORMAT!r}; this is not a kfanim animation",
         )
     if "version" not in data:
         raise where.error(None, f"the field 'version' is missing (this kfanim reads {VERSION})")
@@ -1180,7 +1567,7 @@ def _check_format_and_version(data: Mapping, where: _Where) -> None:
     if version > VERSION:
         raise where.error(
             None,
-            f"version {version} is newer than this kfanim understands ({VERSION}); "
+            f"version {_show(version)} is newer than this kfanim understands ({VERSION}); "
             "update kfanim to read this file",
         )
 
@@ -1188,10 +1575,10 @@ def _check_format_and_version(data: Mapping, where: _Where) -> None:
 def _check_units(units, where: _Where) -> None:
     _check_object(units, where, "units", tuple(UNITS), ())
     for key, expected in UNITS.items():
-        if key in units and units[key] != expected:
+        if key in units and not (isinstance(units[key], str) and units[key] == expected):
             raise where.error(
                 f"units.{key}",
-                f"= {units[key]!r} is not supported; version {VERSION} files use {expected!r}",
+                f"= {_show(units[key])} is not supported; version {VERSION} files use {expected!r}",
             )
 
 
@@ -1201,12 +1588,13 @@ def _animation_from_dict(data, source: str) -> Animation:
         raise where.error(None, f"the file must hold a JSON object {{...}}; got {_describe(data)}")
     _check_format_and_version(data, where)
     _check_object(data, where, None, _TOP_FIELDS, _TOP_REQUIRED)
-    name = data.get("name", "")
-    if not isinstance(name, str):
-        raise where.error("name", f"must be a text; got {_describe(name)}")
-    fps = _check_fps(data.get("fps", 30.0), where)
-    _check_units(data.get("units", {}), where)
-    items = _json_list(data["tracks"], where, "tracks")
+    name = _not_null(data, "name", where, "a text")
+    name = _check_text("" if name is None else name, where, "name", nonempty=False)
+    fps = _not_null(data, "fps", where, "a number of frames per second")
+    fps = _check_fps(30.0 if fps is None else fps, where)
+    units = _not_null(data, "units", where, "an object")
+    _check_units({} if units is None else units, where)
+    items = _json_list(data["tracks"], where, "tracks", MAX_TRACKS, "MAX_TRACKS")
     tracks: dict[str, Track] = {}
     first_index: dict[str, int] = {}
     for i, item in enumerate(items):
@@ -1231,6 +1619,7 @@ def _animation_from_dict(data, source: str) -> Animation:
 # --------------------------------------------------------------------------------------------
 def _parse_json(text: str, source: str):
     where = _Where(source)
+    text = text.removeprefix("\ufeff")  # a byte order mark, as in bytes read with utf-8-sig
     if not text.strip():
         raise where.error(None, "the file is empty; expected a kfanim animation (a JSON object)")
     try:
@@ -1293,7 +1682,9 @@ def load_animation(path: str | os.PathLike, max_bytes: int = DEFAULT_MAX_BYTES) 
                 None, f"the file is too large: {size:,} bytes; at most max_bytes = {max_bytes:,}"
             )
         with open(source, "rb") as file:
-            raw = file.read(max_bytes + 1)
+            # one byte past the size the file had: a file that grew since is still caught, and
+            # a small file costs its own size, not max_bytes
+            raw = file.read(min(size, max_bytes) + 1)
     except FileNotFoundError:
         raise where.error(None, "no such file") from None
     except OSError as exc:

@@ -6,7 +6,12 @@ its ``vertices`` are never modified; ``transformed(R, t)`` returns (or writes in
 points ``x -> R (s x) + t`` for the renderer.
 
 ``load_mesh`` reads Wavefront OBJ, PLY (ascii, binary little and big endian) and STL (ascii and
-binary); ``save_mesh`` writes them. ``default_mesh()`` is the bundled airplane.
+binary), ``loads_mesh`` the bytes of an uploaded file; ``save_mesh`` writes them.
+``default_mesh()`` is the bundled airplane. A loader returns a valid ``Mesh`` or raises a
+``ValueError`` naming the file, the line (or element and row) and what is wrong; its time and
+memory grow in proportion to the file's size. A file beyond the limits ``MAX_MESH_BYTES``,
+``MAX_VERTICES``, ``MAX_FACES`` or ``MAX_POLYGON_CORNERS``, or a header that claims more rows
+than its body can hold, is refused before its body is read.
 
 Axes of the bundled airplane (the lesson's yaw-pitch-roll axes): nose along +z (roll axis),
 up along +y (yaw axis), wings along x (pitch axis); centred on its bounding box, longest side 1.
@@ -19,21 +24,44 @@ import os
 import re
 import struct
 import tempfile
+from array import array
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._validate import as_float_array, check_finite
+from ._validate import as_float_array, check_finite, check_integer
 from .rotations import apply_rigid
 
-__all__ = ["Mesh", "load_mesh", "save_mesh", "default_mesh", "DEFAULT_MESH_AXES"]
+__all__ = [
+    "Mesh", "load_mesh", "loads_mesh", "save_mesh", "default_mesh", "DEFAULT_MESH_AXES",
+    "MAX_COORDINATE", "MAX_MESH_BYTES", "MAX_VERTICES", "MAX_FACES", "MAX_POLYGON_CORNERS",
+]  # fmt: skip
 
 _DATA = Path(__file__).parent / "data"
 _DEFAULT_MESH_FILE = "airplane.obj"
 
 #: The body axes of the bundled airplane: which world axis each body direction points along.
 DEFAULT_MESH_AXES = {"nose": "+z", "up": "+y", "left wing": "+x"}
+
+
+#: The largest coordinate a mesh may have (and the largest entry of a rotation matrix or scale
+#: factor it is moved by): far beyond any model (a kilometre in micrometres is 1e9), and small
+#: enough that its bounding box, radius and every moved copy (at most 3 * 1e12 * 1e12 * 1e12
+#: plus a translation of at most 1e24) stay finite.
+MAX_COORDINATE = 1e12
+
+
+def _check_magnitude(name: str, array: np.ndarray, limit: float) -> None:
+    """Refuse entries beyond ``limit`` in size, naming the first one."""
+    big = np.abs(array) > limit
+    if big.any():
+        index = tuple(int(i) for i in np.argwhere(big)[0]) if array.ndim else ()
+        where = f"{name}[{', '.join(map(str, index))}]" if index else name
+        raise ValueError(
+            f"{where} = {array[index].item()!r} is too large; entries must lie within +-{limit:g}"
+        )
 
 
 class Mesh:
@@ -50,18 +78,8 @@ class Mesh:
                 f"vertices must have shape (N, 3) with N >= 1; got shape {points.shape}"
             )
         check_finite("vertices", points)
-        triangles = np.asarray(faces)
-        if triangles.size == 0:
-            triangles = triangles.reshape(0, 3)
-        if triangles.ndim != 2 or triangles.shape[1] != 3:
-            raise ValueError(f"faces must have shape (M, 3); got shape {triangles.shape}")
-        if triangles.dtype.kind not in "iu":
-            if triangles.dtype.kind != "f" or not np.all(triangles == np.round(triangles)):
-                raise ValueError(
-                    f"faces must hold integer vertex indices; got dtype {triangles.dtype}"
-                )
-        triangles = triangles.astype(np.int64)
-        _check_indices(triangles, len(points), "faces")
+        _check_magnitude("vertices", points, MAX_COORDINATE)
+        triangles = _as_faces(faces, len(points))
         self._vertices = np.array(points, dtype=float, order="C")
         self._faces = np.array(triangles, order="C")
         self._vertices.flags.writeable = False
@@ -126,6 +144,8 @@ class Mesh:
         if factors.shape not in ((), (1,), (3,)):
             raise ValueError(f"scale must be a number or a 3-vector; got shape {factors.shape}")
         check_finite("scale", factors)
+        _check_magnitude("rotation", matrix, MAX_COORDINATE)
+        _check_magnitude("scale", factors, MAX_COORDINATE)
         linear = matrix * np.broadcast_to(factors, (3,))[None, :]
         shift = np.zeros(3)
         if translation is not None:
@@ -133,6 +153,7 @@ class Mesh:
             if shift.shape != (3,):
                 raise ValueError(f"translation must have shape (3,); got shape {shift.shape}")
             check_finite("translation", shift)
+            _check_magnitude("translation", shift, MAX_COORDINATE**2)
         if out is None:
             out = np.empty_like(self._vertices)
         elif (
@@ -157,6 +178,36 @@ class Mesh:
         return f"Mesh({self.name!r}: {self.n_vertices} vertices, {self.n_faces} triangles)"
 
 
+def _as_faces(faces: ArrayLike, count: int) -> np.ndarray:
+    """Faces as int64 (M, 3): integers (or integral finite floats) in [0, count)."""
+    try:
+        triangles = np.asarray(faces)
+    except (TypeError, ValueError):  # ragged nested lists
+        raise ValueError(
+            f"faces must be a regular (M, 3) array of vertex indices; got {faces!r:.80}"
+        ) from None
+    if triangles.size == 0:
+        triangles = triangles.reshape(0, 3)
+    if triangles.ndim != 2 or triangles.shape[1] != 3:
+        raise ValueError(f"faces must have shape (M, 3); got shape {triangles.shape}")
+    kind = triangles.dtype.kind
+    if kind == "f":
+        bad = ~np.isfinite(triangles) | (triangles != np.round(triangles))
+        if bad.any():
+            row, col = (int(i) for i in np.argwhere(bad)[0])
+            raise ValueError(
+                f"faces must hold integer vertex indices; got dtype {triangles.dtype} with "
+                f"faces[{row}, {col}] = {triangles[row, col].item()!r}"
+            )
+    elif kind not in "iu":
+        raise ValueError(
+            f"faces must hold integer vertex indices; got dtype {triangles.dtype}"
+            + (" (True/False)" if kind == "b" else "")
+        )
+    _check_indices(triangles, count, "faces")  # in the given dtype: no wrap-around of int64
+    return triangles.astype(np.int64)
+
+
 def _check_indices(faces: np.ndarray, count: int, what: str, where: str = "") -> None:
     """Every index must lie in [0, count)."""
     if faces.size == 0:
@@ -165,12 +216,24 @@ def _check_indices(faces: np.ndarray, count: int, what: str, where: str = "") ->
     if bad.any():
         row, col = (int(i) for i in np.argwhere(bad)[0])
         raise ValueError(
-            f"{where}{what}[{row}, {col}] = {int(faces[row, col])} is out of range; "
+            f"{where}{what}[{row}, {col}] = {faces[row, col].item()!r} is out of range; "
             f"vertex indices must lie in [0, {count - 1}] (the mesh has {count} vertices)"
         )
 
 
 # -- files ------------------------------------------------------------------------------------
+#: Limits of the loaders, far above any lesson mesh (the bundled airplane: 77 KB, ~1,000
+#: vertices): a file beyond one is refused at once, before its body is parsed.
+MAX_MESH_BYTES = 32 * 1024 * 1024
+MAX_VERTICES = 2_000_000
+MAX_FACES = 4_000_000  # triangles, after polygons are split into fans
+MAX_POLYGON_CORNERS = 256
+MAX_PLY_HEADER_BYTES = 64 * 1024
+
+_INTEGER = re.compile(rb"[+-]?[0-9]+")
+_INDEX_DIGITS = 18  # longer integers are out of range of any mesh (and of int64)
+
+
 @functools.cache
 def default_mesh() -> Mesh:
     """The bundled airplane (no download): nose +z, up +y, wings along x, longest side 1.
@@ -180,36 +243,77 @@ def default_mesh() -> Mesh:
     return load_mesh(_DATA / _DEFAULT_MESH_FILE)
 
 
-def load_mesh(path: str | os.PathLike) -> Mesh:
-    """Read a triangle mesh from ``.obj``, ``.ply`` or ``.stl`` (chosen by the suffix).
-
-    Polygons with more than three corners are split into a fan of triangles. Any problem (a
-    missing or unreadable file, a malformed line, an index out of range, no triangles) raises a
-    ``ValueError`` that names the file and what is wrong.
-    """
-    file = Path(path)
-    suffix = file.suffix.lower()
+def _reader(source: str):
+    suffix = Path(source).suffix.lower()
     readers = {".obj": _read_obj, ".ply": _read_ply, ".stl": _read_stl}
     if suffix not in readers:
         raise ValueError(
-            f"mesh file '{file}': unknown format {file.suffix!r}; expected .obj, .ply or .stl"
+            f"mesh file '{source}': unknown format {Path(source).suffix!r}; "
+            "expected .obj, .ply or .stl"
         )
+    return readers[suffix]
+
+
+def _check_size(source: str, size: int, max_bytes: int) -> None:
+    if size > max_bytes:
+        raise ValueError(
+            f"mesh file '{source}': the file is too large: {size:,} bytes; "
+            f"at most max_bytes = {max_bytes:,}"
+        )
+
+
+def load_mesh(path: str | os.PathLike, max_bytes: int = MAX_MESH_BYTES) -> Mesh:
+    """Read a triangle mesh from ``.obj``, ``.ply`` or ``.stl`` (chosen by the suffix).
+
+    Polygons with more than three corners are split into a fan of triangles. Any problem (a
+    missing or unreadable file, a malformed line, an index out of range, no triangles, a file
+    beyond the limits ``max_bytes``, ``MAX_VERTICES``, ``MAX_FACES``, ``MAX_POLYGON_CORNERS``)
+    raises a ``ValueError`` that names the file and what is wrong. Time and memory grow in
+    proportion to the file's size.
+    """
+    max_bytes = check_integer("max_bytes", max_bytes, 1)
+    file = Path(path)
+    reader = _reader(str(file))
     if not file.is_file():
         raise ValueError(f"mesh file '{file}' does not exist (or is not a file)")
     try:
-        data = file.read_bytes()
+        size = file.stat().st_size
+        _check_size(str(file), size, max_bytes)
+        with open(file, "rb") as stream:  # read(max_bytes + 1) would allocate max_bytes at once
+            data = stream.read(size + 1)
+            if len(data) > size:  # the file grew since stat: read on, up to the limit
+                data += stream.read(max_bytes + 1 - len(data))
     except OSError as exc:
         raise ValueError(f"mesh file '{file}' cannot be read: {exc.strerror or exc}") from exc
+    _check_size(str(file), len(data), max_bytes)
+    return _parse(reader, data, str(file), file.stem)
+
+
+def loads_mesh(data: bytes, source: str, max_bytes: int = MAX_MESH_BYTES) -> Mesh:
+    """A mesh from the bytes of a file (an upload); ``source``'s suffix picks the format.
+
+    The same checks and messages as ``load_mesh``, which names ``source`` as the file.
+    """
+    max_bytes = check_integer("max_bytes", max_bytes, 1)
+    reader = _reader(str(source))
+    if not isinstance(data, bytes | bytearray | memoryview):
+        raise ValueError(f"data must be bytes; got {type(data).__name__}")
+    data = bytes(data)
+    _check_size(str(source), len(data), max_bytes)
+    return _parse(reader, data, str(source), Path(source).stem)
+
+
+def _parse(reader, data: bytes, source: str, name: str) -> Mesh:
     try:
-        vertices, faces = readers[suffix](data)
+        vertices, faces = reader(data)
         if len(faces) == 0:
             raise ValueError("it has no triangles")
-        return Mesh(vertices, faces, name=file.stem)
+        return Mesh(vertices, faces, name=name)
     except ValueError as exc:
-        raise ValueError(f"mesh file '{file}': {exc}") from None
+        raise ValueError(f"mesh file '{source}': {exc}") from None
 
 
-def _text_lines(data: bytes):
+def _text_lines(data: bytes) -> list[str]:
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -225,49 +329,93 @@ def _floats(parts: list[str], line_no: int, what: str) -> list[float]:
         raise ValueError(f"line {line_no}: {what} must be numbers; got {got!r}") from None
 
 
-def _fan(corners: list[int]) -> list[list[int]]:
-    """Triangles of a convex polygon: (c0, c1, c2), (c0, c2, c3), ..."""
-    return [[corners[0], corners[i], corners[i + 1]] for i in range(1, len(corners) - 1)]
+def _index(token: bytes | str) -> int | None:
+    """The integer written in ``token`` (ASCII digits only), or None if it is not one.
+
+    More than 18 digits is out of range of any mesh: it reads as a number beyond int64.
+    """
+    raw = token.encode("ascii", "replace") if isinstance(token, str) else token
+    if not _INTEGER.fullmatch(raw):
+        return None
+    digits = raw.lstrip(b"+-")
+    if len(digits.lstrip(b"0")) > _INDEX_DIGITS:
+        return -(2**63) if raw.startswith(b"-") else 2**63 - 1
+    return int(raw)
+
+
+def _check_count(what: str, count: int, limit: int, name: str) -> None:
+    if count > limit:
+        raise ValueError(f"{what}: more than {name} = {limit:,}; this loader stops there")
+
+
+def _fan(corners) -> list[int]:
+    """Triangles of a convex polygon, flat: (c0, c1, c2), (c0, c2, c3), ..."""
+    flat = []
+    for i in range(1, len(corners) - 1):
+        flat += (corners[0], corners[i], corners[i + 1])
+    return flat
+
+
+def _fan_table(corners: np.ndarray) -> np.ndarray:
+    """``_fan`` for a table of polygons with the same number k of corners: (M * (k - 2), 3)."""
+    count, k = corners.shape
+    _check_count(
+        f"element 'face': {count:,} faces of {k} corners",
+        count * (k - 2),
+        MAX_FACES,
+        "MAX_FACES triangles",
+    )
+    triangles = np.empty((count, k - 2, 3), dtype=np.int64)
+    triangles[:, :, 0] = corners[:, :1]
+    triangles[:, :, 1] = corners[:, 1:-1]
+    triangles[:, :, 2] = corners[:, 2:]
+    return triangles.reshape(-1, 3)
 
 
 def _read_obj(data: bytes):
-    vertices: list[list[float]] = []
-    faces: list[list[int]] = []
+    vertices = array("d")
+    faces = array("q")
     for line_no, line in enumerate(_text_lines(data), start=1):
-        parts = line.split("#", 1)[0].split()
+        parts = line.split("#", 1)[0].split(None, MAX_POLYGON_CORNERS + 1)  # at most a face
         if not parts:
             continue
         if parts[0] == "v":
             if len(parts) not in (4, 5):
-                raise ValueError(f"line {line_no}: a vertex needs 3 coordinates; got {line!r}")
-            vertices.append(_floats(parts[1:4], line_no, "vertex coordinates"))
+                raise ValueError(f"line {line_no}: a vertex needs 3 coordinates; got {line[:80]!r}")
+            _check_count(f"line {line_no}", len(vertices) // 3 + 1, MAX_VERTICES, "MAX_VERTICES")
+            vertices.extend(_floats(parts[1:4], line_no, "vertex coordinates"))
         elif parts[0] == "f":
             if len(parts) < 4:
                 raise ValueError(f"line {line_no}: a face needs at least 3 corners; got {line!r}")
-            corners = []
-            for item in parts[1:]:
-                head = item.split("/", 1)[0]
-                try:
-                    index = int(head)
-                except ValueError:
-                    raise ValueError(
-                        f"line {line_no}: face corner {item!r} is not a vertex index"
-                    ) from None
-                count = len(vertices)
-                resolved = index - 1 if index > 0 else count + index  # OBJ: 1-based, or relative
-                if index == 0 or not 0 <= resolved < count:
-                    raise ValueError(
-                        f"line {line_no}: face index {index} is out of range; "
-                        f"{count} vertices are defined before this line (indices 1..{count})"
-                    )
-                corners.append(resolved)
-            if len(corners) == 3:
-                faces.append(corners)
-            else:
-                faces.extend(_fan(corners))
+            if len(parts) > MAX_POLYGON_CORNERS + 1:  # split stopped: the rest is one part
+                raise ValueError(
+                    f"line {line_no}: a face of more than MAX_POLYGON_CORNERS = "
+                    f"{MAX_POLYGON_CORNERS} corners; this loader stops there"
+                )
+            faces.extend(_fan(_obj_corners(parts[1:], len(vertices) // 3, line_no)))
+            _check_count(f"line {line_no}", len(faces) // 3, MAX_FACES, "MAX_FACES triangles")
     if not vertices:
         raise ValueError("it has no vertices ('v x y z' lines)")
-    return np.array(vertices), np.array(faces, dtype=np.int64).reshape(-1, 3)
+    return np.frombuffer(vertices).reshape(-1, 3), np.frombuffer(faces, np.int64).reshape(-1, 3)
+
+
+def _obj_corners(items: list[str], count: int, line_no: int) -> list[int]:
+    """0-based vertex indices of an OBJ face: 1-based, or negative = relative to the end."""
+    corners = []
+    for item in items:
+        index = _index(item.split("/", 1)[0])
+        if index is None:
+            raise ValueError(f"line {line_no}: face corner {item[:40]!r} is not a vertex index")
+        resolved = index - 1 if index > 0 else count + index
+        if index == 0 or not 0 <= resolved < count:
+            shown = item.split("/", 1)[0]
+            shown = shown if len(shown) <= 24 else shown[:20] + "..."
+            raise ValueError(
+                f"line {line_no}: face index {shown} is out of range; "
+                f"{count} vertices are defined before this line (indices 1..{count})"
+            )
+        corners.append(resolved)
+    return corners
 
 
 # -- PLY --------------------------------------------------------------------------------------
@@ -277,225 +425,503 @@ _PLY_TYPES = {
     "int": "i4", "int32": "i4", "uint": "u4", "uint32": "u4",
     "float": "f4", "float32": "f4", "double": "f8", "float64": "f8",
 }  # fmt: skip
+_STRUCT = {"i1": "b", "u1": "B", "i2": "h", "u2": "H", "i4": "i", "u4": "I", "f4": "f", "f8": "d"}
+_SIZES = {code: int(code[1]) for code in _STRUCT}
+_PLY_FORMATS = ("ascii", "binary_little_endian", "binary_big_endian")
+_FACE_KEYS = ("vertex_indices", "vertex_index")
 
 
-def _ply_type(name: str) -> str:
+class _Property(NamedTuple):
+    name: str
+    kind: str  # numpy type code of a scalar, or of a list's items
+    count_kind: str | None = None  # numpy type code of a list's length; None for a scalar
+
+    @property
+    def min_bytes(self) -> int:
+        """Bytes of a binary value: a scalar, or a list's length (the list may be empty)."""
+        return _SIZES[self.count_kind or self.kind]
+
+    @property
+    def item_bytes(self) -> int:
+        return _SIZES[self.kind]
+
+
+class _Element(NamedTuple):
+    name: str
+    count: int
+    props: list
+
+
+def _ply_type(name: str, line_no: int, line: str, integer: bool = False) -> str:
     if name not in _PLY_TYPES:
-        raise ValueError(f"header: unknown property type {name!r}")
-    return _PLY_TYPES[name]
+        raise ValueError(f"header line {line_no}: unknown property type {name!r} in {line!r}")
+    kind = _PLY_TYPES[name]
+    if integer and kind[0] == "f":
+        raise ValueError(
+            f"header line {line_no}: a list length must have an integer type; got {name!r} "
+            f"in {line!r}"
+        )
+    return kind
+
+
+def _ply_element_line(parts: list[str], line_no: int, line: str, elements: list) -> _Element:
+    if len(parts) != 3 or not re.fullmatch(r"[0-9]{1,19}", parts[2]):
+        raise ValueError(
+            f"header line {line_no}: expected 'element NAME COUNT' with a count >= 0; got {line!r}"
+        )
+    name, count = parts[1], int(parts[2])
+    if any(e.name == name for e in elements):
+        raise ValueError(f"header line {line_no}: element {name!r} is declared twice")
+    limit, what = {"vertex": (MAX_VERTICES, "MAX_VERTICES")}.get(name, (MAX_FACES, "MAX_FACES"))
+    _check_count(f"header line {line_no}: element {name!r} has {count:,} rows", count, limit, what)
+    return _Element(name, count, [])
+
+
+def _ply_property_line(parts: list[str], line_no: int, line: str, elements: list) -> _Property:
+    if not elements:
+        raise ValueError(f"header line {line_no}: a property before any element: {line!r}")
+    if len(parts) == 5 and parts[1] == "list":
+        count_kind = _ply_type(parts[2], line_no, line, integer=True)
+        prop = _Property(parts[4], _ply_type(parts[3], line_no, line), count_kind)
+    elif len(parts) == 3 and parts[1] != "list":
+        prop = _Property(parts[2], _ply_type(parts[1], line_no, line))
+    else:
+        raise ValueError(
+            f"header line {line_no}: expected 'property TYPE NAME' or 'property list "
+            f"COUNT_TYPE ITEM_TYPE NAME'; got {line!r}"
+        )
+    if any(p.name == prop.name for p in elements[-1].props):
+        raise ValueError(
+            f"header line {line_no}: element {elements[-1].name!r} has property {prop.name!r} twice"
+        )
+    return prop
 
 
 def _read_ply_header(data: bytes):
-    end = re.search(rb"end_header\r?\n", data)
-    if not data.startswith(b"ply") or end is None:
-        raise ValueError("not a PLY file (it must start with 'ply' and have an 'end_header' line)")
-    header = data[: end.start()].decode("ascii", errors="replace").splitlines()
+    head = data[: MAX_PLY_HEADER_BYTES + 16]
+    end = re.search(rb"^end_header[ \t]*(?:\r?\n|\Z)", head, re.MULTILINE)
+    if not re.match(rb"ply[ \t]*\r?\n", head) or end is None:
+        raise ValueError(
+            "not a PLY file (it must start with a line 'ply' and have an 'end_header' line "
+            f"within its first {MAX_PLY_HEADER_BYTES:,} bytes)"
+        )
+    lines = data[: end.start()].decode("ascii", errors="replace").split("\n")
     fmt, elements = None, []
-    for line in header[1:]:
+    for line_no, line in enumerate(lines[1:], start=2):
+        line = line.rstrip("\r")
         parts = line.split()
         if not parts or parts[0] in ("comment", "obj_info"):
             continue
         if parts[0] == "format":
-            fmt = parts[1] if len(parts) > 1 else ""
-        elif parts[0] == "element" and len(parts) == 3 and parts[2].isdigit():
-            elements.append((parts[1], int(parts[2]), []))
-        elif parts[0] == "property" and elements:
-            if parts[1] == "list" and len(parts) == 5:
-                prop = (parts[4], (_ply_type(parts[2]), _ply_type(parts[3])))
-            elif len(parts) == 3:
-                prop = (parts[2], _ply_type(parts[1]))
-            else:
-                raise ValueError(f"header: malformed property line {line!r}")
-            elements[-1][2].append(prop)
+            if fmt is not None or len(parts) != 3 or parts[1] not in _PLY_FORMATS:
+                shown = parts[1] if len(parts) > 1 else ""
+                raise ValueError(
+                    f"header line {line_no}: format {shown!r} is not one of "
+                    f"{', '.join(map(repr, _PLY_FORMATS))} (expected one line 'format FORMAT "
+                    f"1.0'); got {line!r}"
+                )
+            fmt = parts[1]
+        elif parts[0] == "element":
+            elements.append(_ply_element_line(parts, line_no, line, elements))
+        elif parts[0] == "property":
+            prop = _ply_property_line(parts, line_no, line, elements)
+            elements[-1].props.append(prop)
         else:
-            raise ValueError(f"header: unexpected line {line!r}")
-    if fmt not in ("ascii", "binary_little_endian", "binary_big_endian"):
-        raise ValueError(
-            f"header: format {fmt!r} is not one of 'ascii', 'binary_little_endian', "
-            "'binary_big_endian'"
-        )
+            raise ValueError(
+                f"header line {line_no}: unexpected line {line!r}; expected comment, format, "
+                "element, property or end_header"
+            )
+    if fmt is None:
+        raise ValueError(f"header: no 'format' line; expected one of {', '.join(_PLY_FORMATS)}")
+    _check_ply_meaning(elements)
     return fmt, elements, data[end.end() :]
 
 
-def _ply_result(columns: dict, faces: list):
+def _check_ply_meaning(elements: list) -> None:
+    """The vertex element has scalar x, y, z; the face element has an integer index list."""
+    by_name = {e.name: e for e in elements}
+    vertex = {p.name: p for p in by_name["vertex"].props} if "vertex" in by_name else {}
     for axis in "xyz":
-        if axis not in columns:
+        if axis not in vertex:
             raise ValueError(f"the vertex element has no property {axis!r}")
-    vertices = np.stack([np.asarray(columns[a], dtype=float) for a in "xyz"], axis=1)
-    return vertices, (np.concatenate(faces) if faces else np.empty((0, 3), dtype=np.int64))
+        if vertex[axis].count_kind is not None:
+            raise ValueError(f"vertex property {axis!r} must be a number, not a list")
+    if "face" not in by_name:
+        return
+    key = _face_key(by_name["face"])
+    if key is None:
+        raise ValueError("the face element has no 'vertex_indices' list")
+    if key.count_kind is None:
+        raise ValueError(
+            f"face property {key.name!r} must be a list of vertex indices "
+            f"('property list uchar int {key.name}'); got a single number"
+        )
+    if key.kind[0] == "f":
+        raise ValueError(
+            f"face property {key.name!r} holds float numbers; vertex indices must have an "
+            "integer type (char, uchar, short, ushort, int, uint)"
+        )
 
 
-def _faces_from_lists(lists) -> np.ndarray:
-    triangles = [tri for corners in lists for tri in _fan([int(c) for c in corners])]
-    return np.array(triangles, dtype=np.int64).reshape(-1, 3)
+def _face_key(element: _Element) -> _Property | None:
+    props = {p.name: p for p in element.props}
+    return next((props[k] for k in _FACE_KEYS if k in props), None)
+
+
+def _check_claims(elements: list, available: int, ascii: bool) -> None:
+    """Refuse at once a header that claims more rows than the body can hold.
+
+    A binary row takes at least the sum of its properties' ``min_bytes``; an ascii row at
+    least one token per property, two bytes with its separator (one for the file's last).
+    """
+    needed = -1 if ascii else 0
+    for element in elements:
+        key = _face_key(element) if element.name == "face" else None
+        extra = 0 if key is None else 3  # a face has at least 3 corners
+        if ascii:
+            row = 2 * (len(element.props) + extra)
+        else:
+            row = sum(p.min_bytes for p in element.props) + extra * (key.item_bytes if key else 0)
+        needed += element.count * row
+        if needed > available:
+            raise ValueError(
+                f"element {element.name!r}: the file ends early (or its count is wrong): the "
+                f"header claims {element.count:,} rows of at least {row} bytes each, but the "
+                f"body after 'end_header' has only {available:,} bytes"
+            )
 
 
 def _read_ply(data: bytes):
     fmt, elements, body = _read_ply_header(data)
     if fmt == "ascii":
+        _check_claims(elements, len(body), ascii=True)
         return _read_ply_ascii(elements, body)
+    _check_claims(elements, len(body), ascii=False)
     return _read_ply_binary(elements, body, "<" if fmt == "binary_little_endian" else ">")
 
 
-def _read_ply_ascii(elements, body: bytes):
-    tokens = body.decode("ascii", errors="replace").split()
-    position, columns, faces = 0, {}, []
-    for name, count, props in elements:
-        rows = []
-        for row in range(count):
-            values = []
-            for _, kind in props:
-                try:
-                    if isinstance(kind, tuple):
-                        n = int(tokens[position])
-                        items = tokens[position + 1 : position + 1 + n]
-                        if len(items) != n:
-                            raise IndexError
-                        values.append(items)
-                        position += 1 + n
-                    else:
-                        values.append(tokens[position])
-                        position += 1
-                except (IndexError, ValueError):
-                    raise ValueError(
-                        f"element {name!r} row {row}: the file ends early or a list count is "
-                        "not an integer"
-                    ) from None
-            rows.append(values)
-        if position > len(tokens):
-            raise ValueError(f"element {name!r}: the file ends early")
-        _collect_ply_element(name, props, rows, columns, faces)
-    return _ply_result(columns, faces)
+def _ply_result(vertices: np.ndarray | None, faces: np.ndarray | None):
+    """What was read, with an empty table for an element of no rows."""
+    if vertices is None:
+        vertices = np.empty((0, 3))
+    return vertices, (faces if faces is not None else np.empty((0, 3), dtype=np.int64))
 
 
-def _collect_ply_element(name, props, rows, columns, faces) -> None:
-    """Keep the vertex coordinates and the face index lists of one parsed element."""
-    names = [p[0] for p in props]
-    if name == "vertex":
-        for axis in "xyz":
-            if axis in names:
-                i = names.index(axis)
-                try:
-                    columns[axis] = [float(r[i]) for r in rows]
-                except ValueError:
-                    raise ValueError(f"vertex property {axis!r} must be numbers") from None
-    elif name == "face":
-        key = next((n for n in ("vertex_indices", "vertex_index") if n in names), None)
-        if key is None:
-            raise ValueError("the face element has no 'vertex_indices' list")
-        i = names.index(key)
-        try:
-            faces.append(_faces_from_lists(r[i] for r in rows))
-        except ValueError:
-            raise ValueError("face vertex indices must be integers") from None
+def _rows_out(element: _Element):
+    """What the row by row readers keep: the vertices' x, y, z, or the faces' triangles."""
+    if element.name == "vertex":
+        return array("d"), {p.name: "xyz".index(p.name) for p in element.props if p.name in "xyz"}
+    return (array("q") if element.name == "face" else None), {}
 
 
-def _read_ply_binary(elements, body: bytes, endian: str):
-    position, columns, faces = 0, {}, []
-    for name, count, props in elements:
-        has_list = any(isinstance(kind, tuple) for _, kind in props)
-        if not has_list:
-            dtype = np.dtype([(p, endian + kind) for p, kind in props])
-            size = dtype.itemsize * count
-            if position + size > len(body):
-                raise ValueError(f"element {name!r}: the file ends early (truncated binary data)")
-            table = np.frombuffer(body, dtype=dtype, count=count, offset=position)
-            position += size
-            if name == "vertex":
-                for axis in "xyz":
-                    if axis in table.dtype.names:
-                        columns[axis] = table[axis].astype(float)
+def _rows_result(element: _Element, out, vertices, faces):
+    if element.name == "vertex":
+        return np.frombuffer(out).reshape(-1, 3), faces
+    if element.name == "face":
+        return vertices, np.frombuffer(out, np.int64).reshape(-1, 3)
+    return vertices, faces
+
+
+def _polygon_size(n: int, element: str, row: int) -> None:
+    if not 3 <= n <= MAX_POLYGON_CORNERS:
+        raise ValueError(
+            f"element {element!r} row {row}: a face of {n} corners; a face needs 3 to "
+            f"MAX_POLYGON_CORNERS = {MAX_POLYGON_CORNERS} corners"
+        )
+
+
+# -- PLY ascii --------------------------------------------------------------------------------
+def _read_ply_ascii(elements: list, body: bytes):
+    tokens = body.split()
+    needed = sum(e.count * len(e.props) for e in elements)
+    if needed > len(tokens):
+        raise ValueError(
+            f"the header claims at least {needed:,} values but the body has {len(tokens):,} "
+            "(the file ends early)"
+        )
+    position, vertices, faces = 0, None, None
+    for element in elements:
+        if not element.props or not element.count:
             continue
-        triangles = _ply_binary_triangles(props, count, body, position, endian)
-        if name == "face" and triangles is not None:
-            table, position = triangles
-            key = "vertex_indices" if "vertex_indices" in table.dtype.names else "vertex_index"
-            faces.append(table[key].astype(np.int64))
+        if all(p.count_kind is None for p in element.props):
+            width = len(element.props)
+            if element.name == "vertex":
+                vertices = _ascii_vertices(element, tokens, position)
+            position += width * element.count
             continue
-        rows, position = _read_ply_binary_rows(name, count, props, body, position, endian)
-        _collect_ply_element(name, props, rows, columns, faces)
-    return _ply_result(columns, faces)
-
-
-def _ply_binary_triangles(props, count, body, position, endian):
-    """Fast path: every list has exactly 3 items, so each row has a fixed size."""
-    names = [p for p, _ in props]
-    if not {"vertex_indices", "vertex_index"} & set(names):
-        return None
-    fields = []
-    for prop_name, kind in props:
-        if isinstance(kind, tuple):
-            fields += [(f"{prop_name}#n", endian + kind[0]), (prop_name, endian + kind[1], 3)]
+        fixed = _ascii_fixed_faces(element, tokens, position)
+        if fixed is not None:
+            table, position = fixed
+            faces = _fan_table(table)
         else:
-            fields.append((prop_name, endian + kind))
-    dtype = np.dtype(fields)
-    if position + dtype.itemsize * count > len(body):
-        return None
-    table = np.frombuffer(body, dtype=dtype, count=count, offset=position)
-    lists = [f"{p}#n" for p, kind in props if isinstance(kind, tuple)]
-    if not all(np.all(table[n] == 3) for n in lists):
-        return None
-    return table, position + dtype.itemsize * count
+            position, out = _ascii_rows(element, tokens, position)
+            vertices, faces = _rows_result(element, out, vertices, faces)
+    return _ply_result(vertices, faces)
 
 
-def _read_ply_binary_rows(name, count, props, body, position, endian):
-    """Rows of an element with list properties, read one value at a time."""
-    rows = []
+def _ascii_vertices(element: _Element, tokens: list, position: int) -> np.ndarray:
+    width = len(element.props)
+    names = [p.name for p in element.props]
+    end = position + width * element.count
+    vertices = np.empty((element.count, 3))
+    for axis, column in zip("xyz", range(3), strict=True):
+        values = tokens[position + names.index(axis) : end : width]
+        try:
+            vertices[:, column] = np.array(values, dtype=float)
+        except ValueError:
+            bad = next(v for v in values if not _is_float(v))
+            raise ValueError(
+                f"vertex property {axis!r} must be numbers; got {_shown(bad)!r}"
+            ) from None
+    return vertices
+
+
+def _shown(token: bytes) -> str:
+    """A token of a file as text for a message, cut to 24 characters."""
+    text = token.decode("ascii", "replace")
+    return text if len(text) <= 24 else text[:20] + "..."
+
+
+def _is_float(token: bytes) -> bool:
     try:
-        for _ in range(count):
-            values = []
-            for _, kind in props:
-                if isinstance(kind, tuple):
-                    count_type, item_type = (np.dtype(endian + k) for k in kind)
-                    n = int(np.frombuffer(body, count_type, 1, position)[0])
-                    position += count_type.itemsize
-                    values.append(np.frombuffer(body, item_type, n, position))
-                    position += item_type.itemsize * n
-                else:
-                    item = np.dtype(endian + kind)
-                    values.append(np.frombuffer(body, item, 1, position)[0])
-                    position += item.itemsize
-            rows.append(values)
+        float(token)
     except ValueError:
-        raise ValueError(f"element {name!r}: the file ends early (truncated binary data)") from None
-    return rows, position
+        return False
+    return True
+
+
+def _ascii_fixed_faces(element: _Element, tokens: list, position: int):
+    """Fast path: a face element of one index list, every row with the same count k."""
+    if element.name != "face" or len(element.props) != 1:
+        return None
+    k = _index(tokens[position])
+    if k is None or not 3 <= k <= MAX_POLYGON_CORNERS:
+        return None
+    end = position + (k + 1) * element.count
+    if end > len(tokens) or any(t != tokens[position] for t in tokens[position : end : k + 1]):
+        return None
+    rows = np.array(tokens[position:end]).reshape(element.count, k + 1)[:, 1:]
+    if np.char.str_len(rows).max() > _INDEX_DIGITS or not np.all(
+        np.char.isdigit(np.char.lstrip(rows, b"-"))
+    ):
+        return None  # the row by row reader names the bad value
+    try:
+        return rows.astype(np.int64), end
+    except ValueError:  # "--5": the row by row reader names it
+        return None
+
+
+def _bad_ascii_index(items: list, corners: list, row: int) -> None:
+    at = next(i for i, c in enumerate(corners) if c is None or not 0 <= c < MAX_VERTICES)
+    if corners[at] is None:
+        what = "is not an integer"
+    else:
+        what = f"is out of range; vertex indices lie in [0, MAX_VERTICES = {MAX_VERTICES:,})"
+    raise ValueError(f"element 'face' row {row}: vertex index {_shown(items[at])!r} {what}")
+
+
+def _ascii_rows(element: _Element, tokens: list, position: int):
+    """Rows with lists, one value at a time; the face list's polygons become triangles."""
+    key = _face_key(element) if element.name == "face" else None
+    out, axes = _rows_out(element)
+    triangles = out if key is not None else None
+    point = [0.0, 0.0, 0.0]
+    for row in range(element.count):
+        for prop in element.props:
+            if prop.count_kind is None:
+                if prop.name in axes:
+                    point[axes[prop.name]] = _ascii_float(tokens[position], prop.name)
+                position += 1
+                continue
+            n = _index(tokens[position]) if position < len(tokens) else None
+            if n is None or n < 0 or position + 1 + n > len(tokens):
+                got = tokens[position][:20] if position < len(tokens) else b"the end of the file"
+                raise ValueError(
+                    f"element {element.name!r} row {row}: list {prop.name!r} needs an integer "
+                    f"length >= 0 followed by that many values; got {_shown(got)!r}"
+                )
+            if prop is key:
+                _polygon_size(n, element.name, row)
+                items = tokens[position + 1 : position + 1 + n]
+                corners = [_index(t) for t in items]
+                if not all(c is not None and 0 <= c < MAX_VERTICES for c in corners):
+                    _bad_ascii_index(items, corners, row)
+                triangles.extend(_fan(corners))
+                _check_count(f"element 'face' row {row}", len(triangles) // 3, MAX_FACES,
+                             "MAX_FACES triangles")  # fmt: skip
+            position += 1 + n
+        if axes:
+            out.extend(point)
+    return position, out
+
+
+def _ascii_float(token: bytes, axis: str) -> float:
+    try:
+        return float(token)
+    except ValueError:
+        raise ValueError(
+            f"vertex property {axis!r} must be numbers; got {_shown(token)!r}"
+        ) from None
+
+
+# -- PLY binary -------------------------------------------------------------------------------
+def _read_ply_binary(elements: list, body: bytes, endian: str):
+    position, vertices, faces = 0, None, None
+    for element in elements:
+        if not element.props or not element.count:
+            continue
+        table = _binary_fixed_table(element, body, position, endian)
+        if table is not None:
+            if element.name == "vertex":
+                vertices = np.stack([table[a].astype(float) for a in "xyz"], axis=1)
+            elif element.name == "face":
+                key = _face_key(element)
+                corners = table[key.name].astype(np.int64)
+                _polygon_size(corners.shape[1], "face", 0)
+                faces = _fan_table(corners)
+            position += table.dtype.itemsize * element.count
+            continue
+        position, out = _binary_rows(element, body, position, endian)
+        vertices, faces = _rows_result(element, out, vertices, faces)
+    return _ply_result(vertices, faces)
+
+
+def _binary_fixed_table(element: _Element, body: bytes, position: int, endian: str):
+    """The element as one numpy table if every row has the same size (lists as long as in
+    the first row), else None."""
+    fields, lengths, offset = [], {}, position
+    for prop in element.props:
+        if prop.count_kind is None:
+            fields.append((prop.name, endian + prop.kind))
+            offset += prop.min_bytes
+            continue
+        if offset + prop.min_bytes > len(body):
+            raise ValueError(
+                f"element {element.name!r}: the file ends early (truncated binary data)"
+            )
+        (n,) = struct.unpack_from(endian + _STRUCT[prop.count_kind], body, offset)
+        if n <= 0:
+            return None
+        lengths[prop.name] = n
+        fields += [(f"{prop.name}#n", endian + prop.count_kind), (prop.name, endian + prop.kind, n)]
+        offset += prop.min_bytes + n * prop.item_bytes
+    row = offset - position
+    if position + row * element.count > len(body):
+        if not lengths:
+            raise ValueError(
+                f"element {element.name!r}: the file ends early (truncated binary data)"
+            )
+        return None
+    table = np.frombuffer(body, dtype=np.dtype(fields), count=element.count, offset=position)
+    if any(np.any(table[f"{name}#n"] != n) for name, n in lengths.items()):
+        return None
+    return table
+
+
+def _binary_rows(element: _Element, body: bytes, position: int, endian: str):
+    """Rows of varying size, one value at a time; the face list's polygons become triangles."""
+    key = _face_key(element) if element.name == "face" else None
+    out, axes = _rows_out(element)
+    triangles = out if key is not None else None
+    point = [0.0, 0.0, 0.0]
+    size = len(body)
+    layout = [
+        (p, p.min_bytes, p.count_kind and endian + _STRUCT[p.count_kind], _STRUCT[p.kind])
+        for p in element.props
+    ]
+    for row in range(element.count):
+        for prop, step, count_code, item_code in layout:
+            if position + step > size:
+                raise ValueError(
+                    f"element {element.name!r}: the file ends early at row {row} "
+                    "(truncated binary data)"
+                )
+            if count_code is None:
+                if prop.name in axes:
+                    (point[axes[prop.name]],) = struct.unpack_from(
+                        endian + item_code, body, position
+                    )
+                position += step
+                continue
+            (n,) = struct.unpack_from(count_code, body, position)
+            position += step
+            if n < 0 or position + n * prop.item_bytes > size:
+                raise ValueError(
+                    f"element {element.name!r}: the file ends early at row {row}: list "
+                    f"{prop.name!r} of length {n} does not fit in the {size - position:,} "
+                    "bytes left"
+                )
+            if prop is key:
+                _polygon_size(n, element.name, row)
+                triangles.extend(
+                    _fan(struct.unpack_from(f"{endian}{n}{item_code}", body, position))
+                )
+                if len(triangles) > 3 * MAX_FACES:
+                    _check_count(f"element 'face' row {row}", len(triangles) // 3, MAX_FACES,
+                                 "MAX_FACES triangles")  # fmt: skip
+            position += n * prop.item_bytes
+        if axes:
+            out.extend(point)
+    return position, out
 
 
 # -- STL --------------------------------------------------------------------------------------
+_STL_RECORD = np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attr", "<u2")])
+
+
 def _read_stl(data: bytes):
+    """Binary if the size is 84 + 50 * (the header's triangle count); else ascii ('solid')."""
     if len(data) >= 84:
         (count,) = struct.unpack_from("<I", data, 80)
         if len(data) == 84 + 50 * count:
-            record = np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attr", "<u2")])
-            corners = np.frombuffer(data, record, count, 84)["corners"].reshape(-1, 3)
+            corners = np.frombuffer(data, _STL_RECORD, count, 84)["corners"].reshape(-1, 3)
             return _merge_corners(corners.astype(float))
-    if data.lstrip().lower().startswith(b"solid"):
+    if data.lstrip()[:5].lower() == b"solid":
         return _read_stl_ascii(data)
+    if len(data) < 84:
+        raise ValueError(
+            f"not an STL file: {len(data)} bytes is shorter than a binary STL header (84 bytes) "
+            "and an ascii STL must start with 'solid'"
+        )
     raise ValueError(
         "not an STL file: binary STL needs 84 + 50 * (triangle count) bytes "
-        f"and this file has {len(data)}; ascii STL must start with 'solid'"
+        f"and this file has {len(data)}; its header claims {count:,} triangles "
+        f"({84 + 50 * count:,} bytes); ascii STL must start with 'solid'"
     )
 
 
 def _read_stl_ascii(data: bytes):
-    corners = []
+    corners = array("d")
     for line_no, line in enumerate(_text_lines(data), start=1):
         parts = line.split()
         if parts and parts[0] == "vertex":
             if len(parts) != 4:
-                raise ValueError(f"line {line_no}: a vertex needs 3 coordinates; got {line!r}")
-            corners.append(_floats(parts[1:], line_no, "vertex coordinates"))
-    if len(corners) % 3:
-        raise ValueError(f"{len(corners)} vertex lines is not a whole number of triangles")
+                raise ValueError(f"line {line_no}: a vertex needs 3 coordinates; got {line[:80]!r}")
+            corners.extend(_floats(parts[1:], line_no, "vertex coordinates"))
+    count = len(corners) // 3
+    if count % 3:
+        raise ValueError(f"{count} vertex lines is not a whole number of triangles")
     if not corners:
         raise ValueError("it has no 'vertex x y z' lines")
-    return _merge_corners(np.array(corners))
+    return _merge_corners(np.frombuffer(corners).reshape(-1, 3))
 
 
 def _merge_corners(corners: np.ndarray):
     """STL stores three corners per triangle; share the equal ones as one vertex."""
-    vertices, inverse = np.unique(corners, axis=0, return_inverse=True)
-    return vertices, inverse.reshape(-1, 3)
+    bad = ~np.isfinite(corners)
+    if bad.any():
+        corner, axis = (int(i) for i in np.argwhere(bad)[0])
+        raise ValueError(
+            f"triangle {corner // 3} corner {corner % 3}: coordinate {'xyz'[axis]} = "
+            f"{float(corners[corner, axis])!r} must be finite"
+        )
+    order = np.lexsort(corners.T[::-1])  # rows sorted by x, then y, then z
+    ordered = corners[order]
+    new = np.ones(len(ordered), dtype=bool)
+    new[1:] = np.any(ordered[1:] != ordered[:-1], axis=1)
+    inverse = np.empty(len(ordered), dtype=np.int64)
+    inverse[order] = np.cumsum(new) - 1
+    return ordered[new], inverse.reshape(-1, 3)
 
 
 # -- writing ----------------------------------------------------------------------------------

@@ -4,8 +4,13 @@
 pyvista plotter and writes ``duration * fps`` frames (``animation.frame_times(fps)``: the times
 ``0, 1/fps, 2/fps, ...``): a GIF (imageio + Pillow) or an MP4 (imageio-ffmpeg, H.264), chosen by
 the file's suffix. The camera frames the whole motion, so the object never leaves the picture.
-The file is written to a temporary name in the same folder and renamed at the end: an
-interrupted render never leaves a half-written file under the requested name.
+The file is written to a temporary name in the same folder and renamed at the end: a failed or
+interrupted render leaves neither a half-written file under the requested name nor the
+temporary one.
+
+Frame timing: a GIF stores each frame's delay as a whole number of centiseconds, so 30 fps
+(3.33 cs a frame) alternates delays of 3 and 4 cs (``gif_delays``) and the whole GIF lasts
+``frames / fps`` to within half a centisecond. ``FPS_RANGE`` is what each writer encodes.
 
 Used by the studio's "Render" button and by the command line ``kfanim render OUT.gif``. The
 camera helpers ``frame_motion`` (the whole motion, centred) and ``follow_camera`` (a close-up)
@@ -15,6 +20,7 @@ also place the live cameras of the studio and of notebook 10's key-press explore
 from __future__ import annotations
 
 import os
+import secrets
 from collections.abc import Callable
 from pathlib import Path
 
@@ -24,6 +30,8 @@ from ._validate import check_choice
 
 __all__ = [
     "FORMATS",
+    "FPS_RANGE",
+    "gif_delays",
     "motion_points",
     "motion_bounds",
     "camera_for",
@@ -34,6 +42,15 @@ __all__ = [
 
 #: File suffixes the renderer writes, and what each holds.
 FORMATS = {".gif": "animated GIF", ".mp4": "MP4 video (H.264)"}
+
+#: The frame rates (lowest, highest; frames per second) each format is written at. A GIF frame's
+#: delay is a whole number of centiseconds (16 bits: at most 655.35 s), and browsers play delays
+#: under 2 cs as 10 cs, so a GIF plays at most 50 fps; ffmpeg takes any rational rate for an MP4.
+#: Both start at 0.01 fps (one frame every 100 s).
+FPS_RANGE = {".gif": (0.01, 50.0), ".mp4": (0.01, 240.0)}
+
+#: The longest delay one GIF frame can hold, in centiseconds (a 16-bit count).
+GIF_MAX_DELAY = 65535
 
 #: The direction from the scene's centre to the camera (y is up, as in ``kfanim.scene``):
 #: about 35 degrees above the ground, 30 degrees from +z towards +x.
@@ -132,14 +149,28 @@ def follow_camera(camera, position, radius: float, distance: float = 4.6) -> Non
     camera.up = (0.0, 1.0, 0.0)
 
 
-def _check_fps(fps) -> float:
+def _check_fps(fps, suffix: str) -> float:
+    low, high = FPS_RANGE[suffix]
     try:
         value = float(fps)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise ValueError(f"fps must be a positive number; got {fps!r}") from None
     if not np.isfinite(value) or value <= 0:
         raise ValueError(f"fps must be a positive number; got {value!r}")
+    if not low <= value <= high:
+        raise ValueError(
+            f"fps = {value:g} cannot be written to {suffix}: it takes {low:g} to {high:g} frames "
+            "per second"
+        )
     return value
+
+
+def gif_delays(count: int, fps: float) -> np.ndarray:
+    """Whole-centisecond delays for ``count`` GIF frames at ``fps``: frame k ends at
+    ``round(100 (k + 1) / fps)`` cs, so each delay is ``100 / fps`` rounded down or up
+    (30 fps: 3, 3, 4, 3, 3, 4, ...) and the sum is ``100 count / fps`` to within 0.5 cs."""
+    ends = np.round(100.0 * np.arange(1, int(count) + 1) / float(fps)).astype(np.int64)
+    return np.diff(ends, prepend=0)
 
 
 def _check_size(size) -> tuple[int, int]:
@@ -158,12 +189,58 @@ def _suffix(path: Path) -> str:
     return suffix
 
 
-def _open_writer(path: Path, suffix: str, fps: float):
+class _GifWriter:
+    """Frames for a GIF with their delays (centiseconds); Pillow writes the file at ``close``.
+
+    Pillow folds a frame identical to the one before into it and adds the delays, which could
+    pass the 16-bit limit; so identical frames are folded here, holding at most
+    ``GIF_MAX_DELAY``. Frames are kept as palette images (a third of the RGB size).
+    """
+
+    def __init__(self, path: Path, delays: np.ndarray) -> None:
+        self.path = path
+        self.delays = [int(d) for d in delays]
+        self.frames: list = []
+        self.held: list[int] = []
+        self.count = 0
+        self._previous: bytes | None = None
+
+    def append_data(self, pixels: np.ndarray) -> None:
+        from PIL import Image
+
+        delay = self.delays[self.count]
+        self.count += 1
+        frame = Image.fromarray(np.ascontiguousarray(pixels)).convert(
+            "P", palette=Image.Palette.ADAPTIVE
+        )
+        looks = frame.convert("RGB").tobytes()
+        if self.frames and looks == self._previous:
+            self.held[-1] = min(self.held[-1] + delay, GIF_MAX_DELAY)
+            return
+        self.frames.append(frame)
+        self.held.append(delay)
+        self._previous = looks
+
+    def close(self) -> None:
+        if not self.frames:
+            return
+        first, *rest = self.frames
+        first.save(
+            self.path,
+            format="GIF",
+            save_all=True,
+            append_images=rest,
+            duration=[10 * d for d in self.held],  # Pillow takes ms and stores ms // 10
+            loop=0,
+        )
+        self.frames.clear()
+
+
+def _open_writer(path: Path, suffix: str, fps: float, count: int):
+    if suffix == ".gif":
+        return _GifWriter(path, gif_delays(count, fps))
     import imageio.v2 as imageio
 
-    if suffix == ".gif":
-        # GIF frame delays are whole centiseconds; Pillow takes milliseconds.
-        return imageio.get_writer(path, mode="I", duration=1000.0 / fps, loop=0)
     return imageio.get_writer(
         path,
         format="FFMPEG",
@@ -174,6 +251,43 @@ def _open_writer(path: Path, suffix: str, fps: float):
         pixelformat="yuv420p",
         macro_block_size=2,
     )
+
+
+#: What a writer (Pillow, imageio, ffmpeg) raises when it cannot write the file.
+_WRITER_ERRORS = (OSError, ValueError, RuntimeError, OverflowError)
+
+
+def _cannot_write(path: Path, exc: BaseException) -> OSError:
+    """One-line ``OSError("cannot write PATH: reason")`` for a failure on ``path``'s temp file."""
+    if isinstance(exc, OSError) and exc.strerror:
+        reason = exc.strerror
+    else:
+        lines = [line.strip() for line in str(exc).splitlines() if line.strip()]
+        reason = lines[0] if lines else type(exc).__name__
+    return OSError(f"cannot write {path}: {reason}")
+
+
+def _reserve(path: Path) -> Path:
+    """Create an empty, uniquely named temporary file beside ``path`` (fails early when the
+    folder is not writable); its name ends in ``path``'s suffix, which ffmpeg needs."""
+    if not path.parent.is_dir():
+        raise OSError(f"cannot write {path}: the folder {path.parent} does not exist")
+    if path.is_dir():
+        raise OSError(f"cannot write {path}: it is a folder")
+    partial = path.with_name(f".{path.name}.{secrets.token_hex(4)}.partial{path.suffix}")
+    try:
+        os.close(os.open(partial, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+    except (OSError, ValueError) as exc:  # ValueError: a NUL character in the name
+        raise _cannot_write(path, exc) from exc
+    return partial
+
+
+def _abandon(writer) -> None:
+    """Close a writer after a failure, so its own error cannot hide the first one."""
+    try:
+        writer.close()
+    except Exception:  # noqa: BLE001 - the file is discarded; the first error is reported
+        pass
 
 
 def _scene(animation, mesh, size, times):
@@ -216,43 +330,62 @@ def render_animation(
     path : path-like
         ``.gif`` or ``.mp4`` (the suffix picks the format).
     fps : float, optional
-        Frames per second (default: the animation's ``fps``).
+        Frames per second (default: the animation's ``fps``), within ``FPS_RANGE[suffix]``.
     size : (int, int)
         Width and height in pixels (an MP4 gets the next even numbers, as H.264 requires).
     progress : callable, optional
         Called as ``progress(done, total)`` after each frame.
 
     Returns the path written.
+
+    Raises
+    ------
+    ValueError
+        A bad suffix, fps or size (before anything is rendered).
+    OSError
+        ``cannot write PATH: reason`` when the file cannot be written. On this or any other
+        failure, Ctrl-C included, neither ``path`` nor the temporary file is left behind.
     """
     path = Path(path)
     suffix = _suffix(path)
-    fps = _check_fps(animation.fps if fps is None else fps)
+    fps = _check_fps(animation.fps if fps is None else fps, suffix)
     width, height = _check_size(size)
     if suffix == ".mp4":
         width, height = width + width % 2, height + height % 2
-    if not path.parent.is_dir():
-        raise ValueError(f"cannot write {path}: the folder {path.parent} does not exist")
     times = animation.frame_times(fps)
     poses = np.asarray(animation.pose(times))
-    viewer, body, caption = _scene(animation, mesh, (width, height), times)
-    partial = path.with_name(f".{path.stem}.partial-{os.getpid()}{suffix}")
-    points = np.empty((mesh.vertices.shape[0], 3))
+    partial = _reserve(path)
     try:
-        writer = _open_writer(partial, suffix, fps)
+        viewer, body, caption = _scene(animation, mesh, (width, height), times)
         try:
-            for k, pose in enumerate(poses):
-                mesh.transformed(pose[:3, :3], pose[:3, 3], out=points)
-                viewer.set_points(body, points)
-                caption.SetInput(f"t = {times[k]:5.2f} s   frame {k + 1}/{len(times)}")
-                viewer.plotter.renderer.reset_camera_clipping_range()
-                viewer.render()
-                writer.append_data(viewer.pixels())
-                if progress is not None:
-                    progress(k + 1, len(times))
+            writer = _writing(path, _open_writer, partial, suffix, fps, len(times))
+            points = np.empty((mesh.vertices.shape[0], 3))
+            try:
+                for k, pose in enumerate(poses):
+                    mesh.transformed(pose[:3, :3], pose[:3, 3], out=points)
+                    viewer.set_points(body, points)
+                    caption.SetInput(f"t = {times[k]:5.2f} s   frame {k + 1}/{len(times)}")
+                    viewer.plotter.renderer.reset_camera_clipping_range()
+                    viewer.render()
+                    _writing(path, writer.append_data, viewer.pixels())
+                    if progress is not None:
+                        progress(k + 1, len(times))
+            except BaseException:
+                _abandon(writer)
+                raise
+            _writing(path, writer.close)
         finally:
-            writer.close()
-        os.replace(partial, path)
+            viewer.close()
+        _writing(path, os.replace, partial, path)
     finally:
-        viewer.close()
         partial.unlink(missing_ok=True)
     return path
+
+
+def _writing(path: Path, step: Callable, *args):
+    """``step(*args)``, a writer's step: its failure becomes ``OSError("cannot write PATH: ...")``
+    (the temporary file it names is gone by the time anyone reads the message)."""
+    try:
+        return step(*args)
+    except _WRITER_ERRORS as exc:
+        raise _cannot_write(path, exc) from exc

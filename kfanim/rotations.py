@@ -16,11 +16,18 @@ Axis orders are three of the letters ``x``, ``y``, ``z``: the six Tait-Bryan ord
 - The two agree with the order and the angles reversed:
   ``fixed_angles((a, b, c), "xyz") == euler_angles((c, b, a), "zyx")``.
 
+Robustness: quaternions, axes and the vectors of ``angle_between`` are scaled by their largest
+component before any norm is taken (a quaternion of size 1e-160 or 1e200 is still a rotation);
+every public function checks that its result is finite and raises ``ValueError`` when huge
+inputs made it overflow (``quat_multiply`` of quaternions of size 1e200). ``apply_rigid`` does
+not scan its points (speed), as documented there.
+
 The lessons that derive these formulas are notebooks 05-09.
 """
 
 from __future__ import annotations
 
+import functools
 import warnings
 from dataclasses import dataclass
 
@@ -175,10 +182,42 @@ def _check_atol(atol) -> float:
     return float(atol)
 
 
+def _finite_result(function):
+    """Check that a public function's result is finite (DESIGN: never inf or NaN from finite
+    input); if rounding of huge inputs overflowed, raise ``ValueError`` instead.
+
+    The inputs are checked finite on the way in; the functions scale what is scale-free
+    (quaternions, axes, vectors of ``angle_between``) so that only a result that really
+    exceeds the float range (a product of quaternions of size 1e200) gets here.
+    """
+
+    @functools.wraps(function)
+    def checked(*args, **kwargs):
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # checked next
+            result = function(*args, **kwargs)
+        parts = result if isinstance(result, tuple) else (result,)
+        for part in parts:
+            if isinstance(part, np.ndarray | float) and not np.isfinite(part).all():
+                raise ValueError(
+                    f"{function.__name__}: the inputs are too large (or too small) for the float "
+                    f"range: the result overflows; scale the inputs towards 1"
+                )
+        return result
+
+    return checked
+
+
+def _scaled(q: np.ndarray) -> np.ndarray:
+    """``q / max|q_i|`` along the last axis (the same direction; its norm cannot overflow or
+    underflow). Zero vectors stay zero."""
+    peak = np.abs(q).max(axis=-1, keepdims=True)
+    return q / np.where(peak > 0, peak, 1.0)
+
+
 def _as_quaternions(name: str, quaternions: ArrayLike) -> np.ndarray:
     """Finite (..., 4) quaternions, none of them zero."""
     q = _as_vectors(name, quaternions, 4)
-    zero = np.einsum("...i,...i->...", q, q) == 0
+    zero = ~np.any(q != 0.0, axis=-1)  # not |q|^2 == 0: that underflows for |q| < 1e-162
     if zero.any():
         raise ValueError(
             f"{name}{_first_index(zero)} is the zero quaternion (0, 0, 0, 0); it has no rotation"
@@ -190,6 +229,7 @@ def _as_quaternions(name: str, quaternions: ArrayLike) -> np.ndarray:
 # elementary rotations and angle triples
 
 
+@_finite_result
 def axis_rotation(axis: str, theta: ArrayLike) -> np.ndarray:
     """Rotation by ``theta`` about the world axis ``"x"``, ``"y"`` or ``"z"`` (right-handed).
 
@@ -331,6 +371,7 @@ def _sequence_matrices(angles: np.ndarray, sequence: str) -> np.ndarray:
     return out.reshape(lead + (3, 3))
 
 
+@_finite_result
 def fixed_angles(angles: ArrayLike, order: str = "xyz") -> np.ndarray:
     """Rotation matrix of fixed angles: turns about the fixed world axes, first ``order[0]``.
 
@@ -349,6 +390,7 @@ def fixed_angles(angles: ArrayLike, order: str = "xyz") -> np.ndarray:
     return _sequence_matrices(angles[..., ::-1], order[::-1])
 
 
+@_finite_result
 def euler_angles(angles: ArrayLike, order: str = "yxz") -> np.ndarray:
     """Rotation matrix of Euler angles: turns about the object's moving axes, first ``order[0]``.
 
@@ -404,6 +446,7 @@ def _sequence_angles(quats: np.ndarray, sequence: str) -> tuple[np.ndarray, ...]
     return np.stack([a, b, c], axis=-1), locked, np.sign(lock_sign)
 
 
+@_finite_result
 def angles_from_matrix(
     R: ArrayLike,
     order: str = "xyz",
@@ -480,6 +523,7 @@ def euler_angles_from_matrix(R: ArrayLike, order: str = "yxz", return_locked: bo
 # gimbal lock
 
 
+@_finite_result
 def angle_rate_jacobian(
     angles: ArrayLike, order: str = "xyz", kind: str = "fixed", frame: str = "world"
 ) -> np.ndarray:
@@ -514,6 +558,7 @@ def angle_rate_jacobian(
     return jacobian
 
 
+@_finite_result
 def gimbal_lock_measure(angles: ArrayLike, order: str = "xyz", kind: str = "fixed") -> np.ndarray:
     """How far an angle triple is from gimbal lock: 1 = far, 0 = locked.
 
@@ -543,6 +588,7 @@ def rotation_axes(angles: ArrayLike, order: str = "xyz", kind: str = "fixed") ->
     return np.swapaxes(angle_rate_jacobian(angles, order, kind), -1, -2)
 
 
+@_finite_result
 def angle_between(u: ArrayLike, v: ArrayLike, undirected: bool = False) -> np.ndarray:
     """Angle in [0, pi] between 3-vectors ``u`` and ``v`` (any lengths but 0), broadcast over
     leading axes; ``undirected=True`` gives the angle between the lines along them, in
@@ -556,6 +602,7 @@ def angle_between(u: ArrayLike, v: ArrayLike, undirected: bool = False) -> np.nd
         zero = ~np.any(vector != 0.0, axis=-1)
         if zero.any():
             raise ValueError(f"{name}{_first_index(zero)} is the zero vector; it has no direction")
+    u, v = _scaled(u), _scaled(v)  # the angle is scale-free; no overflow in the cross product
     angle = np.arctan2(np.linalg.norm(np.cross(u, v), axis=-1), np.sum(u * v, axis=-1))
     return np.minimum(angle, np.pi - angle) if undirected else angle
 
@@ -596,12 +643,17 @@ class RigidTransform:
 
 def _not_a_rotation(name: str, matrix: np.ndarray, index: tuple = (), purpose: str = ""):
     """The ValueError for ``matrix`` (``name[index]``), which should have been a rotation."""
-    report = orthonormality(matrix)
     which = f"{name}{_index_text(index)} has" if index else "got"
+    if np.abs(matrix).max() > 1e100:  # ||R^T R - I|| would overflow
+        measured = f"an entry {np.abs(matrix).max():.3g} (a rotation's entries lie in [-1, 1])"
+    else:
+        report = orthonormality(matrix)
+        measured = (
+            f"||R^T R - I|| = {report.orthogonality_error:.3g}, det = {report.determinant:.6g}"
+        )
     return ValueError(
-        f"{name} must be a rotation (orthonormal, det +1){purpose}; {which} ||R^T R - I|| = "
-        f"{report.orthogonality_error:.3g}, det = {report.determinant:.6g} (reorthonormalize "
-        f"gives the rotation nearest to a matrix)"
+        f"{name} must be a rotation (orthonormal, det +1){purpose}; {which} {measured} "
+        f"(reorthonormalize gives the rotation nearest to a matrix)"
     )
 
 
@@ -618,6 +670,7 @@ def rigid(R: ArrayLike, t: ArrayLike = (0.0, 0.0, 0.0), atol: float = 1e-6) -> R
     return RigidTransform(rotation.copy(), translation.copy())
 
 
+@_finite_result
 def compose_rigid(
     R2: ArrayLike, t2: ArrayLike, R1: ArrayLike, t1: ArrayLike
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -628,6 +681,7 @@ def compose_rigid(
     return R2 @ R1, (R2 @ t1[..., None])[..., 0] + t2
 
 
+@_finite_result
 def invert_rigid(R: ArrayLike, t: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """Inverse of ``x -> R x + t``: ``x -> R^T x - R^T t`` (``R`` a rotation)."""
     R, t = _as_matrices("R", R), _as_vectors("t", t, 3)
@@ -708,7 +762,8 @@ class Orthonormality:
     orthogonality_error : ``||M^T M - I||_F`` (0 for a rotation).
     determinant : ``det M`` (+1 for a rotation, -1 for a mirror).
     column_lengths : ``(|a|, |b|, |c|)``, shape (..., 3).
-    column_angles : angles between ``(a, b)``, ``(b, c)``, ``(c, a)`` in **radians**, (..., 3).
+    column_angles : angles between ``(a, b)``, ``(b, c)``, ``(c, a)`` in **radians**, (..., 3);
+        ``pi/2`` for a pair with a zero column (it has no direction).
     """
 
     orthogonality_error: np.ndarray
@@ -724,23 +779,38 @@ class Orthonormality:
 def orthonormality(M: ArrayLike) -> Orthonormality:
     """Orthogonality error, determinant, column lengths and angles between columns of ``M``."""
     M = _as_matrices("M", M)
-    gram = np.swapaxes(M, -1, -2) @ M
-    error = np.linalg.norm(gram - np.eye(3), axis=(-2, -1))
-    lengths = np.sqrt(np.einsum("...ii->...i", gram))
-    pairs = ((0, 1), (1, 2), (2, 0))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        cosines = np.stack(
-            [gram[..., i, j] / (lengths[..., i] * lengths[..., j]) for i, j in pairs], axis=-1
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        gram = np.swapaxes(M, -1, -2) @ M
+        error = np.linalg.norm(gram - np.eye(3), axis=(-2, -1))
+        determinant = np.linalg.det(M)
+    if not (np.isfinite(error).all() and np.isfinite(determinant).all()):
+        raise ValueError(
+            f"M is too large for its orthonormality to be measured: ||M^T M - I|| or det M "
+            f"overflows the float range (largest entry {np.abs(M).max():.3g}); M should be "
+            f"close to a rotation, with entries of about 1"
         )
-    angles = np.arccos(np.clip(cosines, -1.0, 1.0))
-    return Orthonormality(error, np.linalg.det(M), lengths, angles)
+    scaled = M / np.where((peak := np.abs(M).max(axis=-2, keepdims=True)) > 0, peak, 1.0)
+    lengths = np.sqrt(np.einsum("...ii->...i", gram))
+    unit = np.linalg.norm(scaled, axis=-2, keepdims=True)
+    columns = scaled / np.where(unit > 0, unit, 1.0)  # zero columns stay zero
+    pairs = ((0, 1), (1, 2), (2, 0))
+    cosines = np.stack(
+        [np.einsum("...k,...k->...", columns[..., :, i], columns[..., :, j]) for i, j in pairs],
+        axis=-1,
+    )
+    angles = np.arccos(np.clip(cosines, -1.0, 1.0))  # pi/2 next to a zero column
+    return Orthonormality(error, determinant, lengths, angles)
 
 
 def is_rotation(M: ArrayLike, atol: float = 1e-9) -> np.ndarray:
     """True where ``M`` is a rotation: ``||M^T M - I||_F <= atol`` and ``|det M - 1| <= atol``."""
-    return orthonormality(M).is_rotation(atol)
+    M = _as_matrices("M", M)
+    atol = _check_atol(atol)
+    small = (np.abs(M) <= 2.0).all(axis=(-2, -1))  # a rotation's entries lie in [-1, 1]
+    return orthonormality(np.where(small[..., None, None], M, 0.0)).is_rotation(atol) & small
 
 
+@_finite_result
 def matrix_lerp(R1: ArrayLike, R2: ArrayLike, u: ArrayLike) -> np.ndarray:
     """Entry-by-entry interpolation ``(1 - u) R1 + u R2`` (in general not a rotation).
 
@@ -820,6 +890,7 @@ def _reorthonormalize_svd(M: np.ndarray, name: str) -> np.ndarray:
     return U @ Vt
 
 
+@_finite_result
 def reorthonormalize(M: ArrayLike, method: str = "cross") -> np.ndarray:
     """A rotation close to ``M`` (for example a matrix-lerped one).
 
@@ -845,27 +916,34 @@ def reorthonormalize(M: ArrayLike, method: str = "cross") -> np.ndarray:
 
 
 def _unit(name: str, q: ArrayLike) -> np.ndarray:
-    q = _as_quaternions(name, q)
+    q = _scaled(_as_quaternions(name, q))
     return q / np.linalg.norm(q, axis=-1, keepdims=True)
 
 
+@_finite_result
 def quat_normalize(q: ArrayLike) -> np.ndarray:
     """``q / |q|``; a zero quaternion raises ``ValueError``."""
     return _unit("q", q)
 
 
+@_finite_result
 def quat_conjugate(q: ArrayLike) -> np.ndarray:
     """``(w, -x, -y, -z)``: the inverse rotation of a unit quaternion."""
     q = _as_vectors("q", q, 4)
     return q * np.array([1.0, -1.0, -1.0, -1.0])
 
 
+@_finite_result
 def quat_inverse(q: ArrayLike) -> np.ndarray:
     """``conj(q) / |q|^2``."""
     q = _as_quaternions("q", q)
-    return quat_conjugate(q) / np.einsum("...i,...i->...", q, q)[..., None]
+    peak = np.abs(q).max(axis=-1, keepdims=True)
+    unit = q / peak  # conj(q) / |q|^2 = conj(q / p) / |q / p|^2 / p: no underflow of |q|^2
+    with np.errstate(over="ignore"):  # a result beyond the float range raises (decorator)
+        return quat_conjugate(unit) / np.einsum("...i,...i->...", unit, unit)[..., None] / peak
 
 
+@_finite_result
 def quat_multiply(q1: ArrayLike, q2: ArrayLike) -> np.ndarray:
     """Hamilton product ``q1 q2``: the rotation ``q2`` first, then ``q1`` (like ``R1 @ R2``).
 
@@ -880,6 +958,7 @@ def quat_multiply(q1: ArrayLike, q2: ArrayLike) -> np.ndarray:
     return np.concatenate([w[..., None], v], axis=-1)
 
 
+@_finite_result
 def quat_apply(q: ArrayLike, vectors: ArrayLike) -> np.ndarray:
     """Rotate ``vectors`` (..., 3) by the quaternions ``q``: ``q v q*`` (shapes broadcast)."""
     q, vectors = _as_vectors("q", q, 4), _as_vectors("vectors", vectors, 3)
@@ -887,11 +966,13 @@ def quat_apply(q: ArrayLike, vectors: ArrayLike) -> np.ndarray:
     return (quat_to_matrix(q) @ vectors[..., None])[..., 0]
 
 
+@_finite_result
 def quat_from_axis_angle(axis: ArrayLike, angle: ArrayLike) -> np.ndarray:
     """``(cos(angle/2), sin(angle/2) n)`` with ``n = axis / |axis|``; a zero axis raises."""
     axis = _as_vectors("axis", axis, 3)
     angle = _as_angles("angle", angle)
     _paired_shape(("axis", axis, 1), ("angle", angle, 0))
+    axis = _scaled(axis)  # the direction only: no underflow of |axis| for tiny axes
     lengths = np.linalg.norm(axis, axis=-1)
     if (lengths == 0).any():
         raise ValueError(
@@ -903,6 +984,7 @@ def quat_from_axis_angle(axis: ArrayLike, angle: ArrayLike) -> np.ndarray:
     return np.concatenate([w[..., None], vector], axis=-1)
 
 
+@_finite_result
 def quat_to_axis_angle(q: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """Unit axis (..., 3) and angle in [0, pi] of the rotation ``q``.
 
@@ -918,12 +1000,14 @@ def quat_to_axis_angle(q: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     return axis, angle
 
 
+@_finite_result
 def rotation_vector(R: ArrayLike) -> np.ndarray:
     """Axis times angle (..., 3) of rotation matrices ``R`` (scipy's ``as_rotvec``)."""
     axis, angle = quat_to_axis_angle(quat_from_matrix(R))
     return axis * angle[..., None]
 
 
+@_finite_result
 def quat_to_matrix(q: ArrayLike) -> np.ndarray:
     """Rotation matrix (..., 3, 3) of quaternions (..., 4); ``q`` need not be unit length.
 
@@ -933,8 +1017,8 @@ def quat_to_matrix(q: ArrayLike) -> np.ndarray:
     lead = q.shape[:-1]
     flat = q.reshape(-1, 4)
     out = np.empty((flat.shape[0], 3, 3))
-    for rows in _blocks(flat.shape[0]):
-        _matrices_of_quaternions(flat[rows], out[rows])
+    for rows in _blocks(flat.shape[0]):  # scaled: |q|^2 neither underflows nor overflows
+        _matrices_of_quaternions(_scaled(flat[rows]), out[rows])
     return out.reshape(lead + (3, 3))
 
 
@@ -986,6 +1070,7 @@ def _shepperd(block: np.ndarray, out: np.ndarray) -> None:
     np.multiply(q.T, norm[:, None], out=out)
 
 
+@_finite_result
 def quat_from_matrix(R: ArrayLike) -> np.ndarray:
     """Unit quaternion (..., 4) with ``w >= 0`` of rotation matrices (..., 3, 3).
 
@@ -1003,6 +1088,9 @@ def _quaternions(R: np.ndarray, name: str | None) -> np.ndarray:
     """Shepperd's quaternions of (..., 3, 3); with a ``name``, refuse what is no rotation."""
     lead = R.shape[:-2]
     flat = R.reshape(-1, 9)
+    if name and (np.abs(flat) > 2.0).any():  # no rotation has an entry beyond 1 (overflow)
+        index = np.unravel_index(int(np.argmax((np.abs(flat) > 2.0).any(axis=1))), lead)
+        raise _not_a_rotation(name, R[index], index)
     out = np.empty((flat.shape[0], 4))
     fitted = np.empty((min(flat.shape[0], _BLOCK), 3, 3)) if name else None
     for rows in _blocks(flat.shape[0]):
@@ -1010,13 +1098,16 @@ def _quaternions(R: np.ndarray, name: str | None) -> np.ndarray:
         if fitted is not None:
             block = fitted[: rows.stop - rows.start]
             _matrices_of_quaternions(out[rows], block)
-            bad = np.abs(block.reshape(-1, 9) - flat[rows]).max(axis=1) > ROTATION_TOLERANCE
+            # not "error > tolerance": a NaN error (overflow in huge entries) must fail too
+            error = np.abs(block.reshape(-1, 9) - flat[rows]).max(axis=1)
+            bad = ~(error <= ROTATION_TOLERANCE)
             if bad.any():
                 index = np.unravel_index(rows.start + int(np.argmax(bad)), lead)
                 raise _not_a_rotation(name, R[index], index)
     return out.reshape(lead + (4,))
 
 
+@_finite_result
 def nlerp(q1: ArrayLike, q2: ArrayLike, u: ArrayLike) -> np.ndarray:
     """Normalized linear interpolation along the shorter arc: ``normalize((1-u) q1 + u q2')``.
 
@@ -1032,6 +1123,7 @@ def nlerp(q1: ArrayLike, q2: ArrayLike, u: ArrayLike) -> np.ndarray:
     return q / np.linalg.norm(q, axis=-1, keepdims=True)
 
 
+@_finite_result
 def slerp(q1: ArrayLike, q2: ArrayLike, u: ArrayLike) -> np.ndarray:
     """Spherical linear interpolation along the shorter arc, at constant angular speed.
 
@@ -1040,7 +1132,7 @@ def slerp(q1: ArrayLike, q2: ArrayLike, u: ArrayLike) -> np.ndarray:
     rotation turns by ``2 W``). Below ``W = 1e-9`` it is nlerp (the same to rounding).
     Shapes broadcast: keys (4,) and ``u`` (m,) give (m, 4); keys (n, 4) and ``u`` (n,) pair up.
     """
-    q1, q2 = _as_quaternions("q1", q1), _as_quaternions("q2", q2)
+    q1, q2 = _scaled(_as_quaternions("q1", q1)), _scaled(_as_quaternions("q2", q2))
     u = check_parameter("u", u)
     if q1.ndim == 1 and q2.ndim == 1:  # two keys: the weights are all that depends on u
         q1, q2 = q1 / np.linalg.norm(q1), q2 / np.linalg.norm(q2)
@@ -1109,6 +1201,7 @@ def _slerp_two_keys(q1: np.ndarray, q2: np.ndarray, omega: float, u: np.ndarray)
 # angles between rotations, speed along a path
 
 
+@_finite_result
 def rotation_angle(R1: ArrayLike, R2: ArrayLike | None = None) -> np.ndarray:
     """Geodesic angle in [0, pi] between rotations: the angle of ``R1^T R2`` (of ``R1`` alone).
 
@@ -1179,6 +1272,7 @@ def _at_samples(per_interval: np.ndarray, u: np.ndarray) -> np.ndarray:
     return out
 
 
+@_finite_result
 def angular_speed(rotations: ArrayLike, u: ArrayLike) -> np.ndarray:
     """Angular speed (radians per unit of ``u``) of a sampled path, one value per sample.
 
@@ -1191,6 +1285,7 @@ def angular_speed(rotations: ArrayLike, u: ArrayLike) -> np.ndarray:
     return _at_samples(rotation_angle(matrices[:-1], matrices[1:]), u)
 
 
+@_finite_result
 def angular_velocity(rotations: ArrayLike, u: ArrayLike) -> np.ndarray:
     """Angular velocity (n, 3) in the world frame of a sampled path (see ``angular_speed``).
 
@@ -1201,6 +1296,7 @@ def angular_velocity(rotations: ArrayLike, u: ArrayLike) -> np.ndarray:
     return _at_samples(steps, u)
 
 
+@_finite_result
 def total_angle(rotations: ArrayLike) -> float:
     """Total angle turned (radians) along a sampled path: ``sum_i angle(R_i^T R_{i+1})``.
 

@@ -12,9 +12,17 @@
   to add and delete keys, load and save the animation (JSON), load a mesh (OBJ, PLY, STL) and
   render the animation to a GIF or MP4.
 
-Every edit goes through the immutable ``Track`` / ``Animation`` methods: an invalid edit raises
-``KeyframeError``, the studio shows its message and keeps its current animation. Every callback
-runs through ``@guarded``, so nothing raises into the page.
+Every edit is a transaction (DESIGN.md). The whole state is one ``StudioState`` (animation,
+mesh, time, selection, chosen track, display options); an edit builds the new state with the
+immutable ``Track`` / ``Animation`` methods, validates it (``check_animation``: key times up
+to ``MAX_KEY_TIME`` = 86400 s (the model's limit), at most ``MAX_FRAMES`` frames, savable as
+UTF-8 JSON, finite values up to ``MAX_VALUE`` and finite poses at every frame and drawn
+sample), then swaps it in
+(``Studio._swap``, the only place the state changes). If anything fails, before or after the
+swap, the previous state comes back, controls included, and the message line says which step
+was refused and why. A script's call (``studio.add_key()``) raises that refusal as an
+``EditRefused`` (a ``KeyframeError``); a widget callback runs through ``@guarded`` and never
+raises into the page. "Bundled default" builds a fresh state, so it works from any state.
 """
 
 from __future__ import annotations
@@ -22,9 +30,11 @@ from __future__ import annotations
 import base64
 import html
 import io
+import math
 import re
 import tempfile
 from pathlib import Path
+from typing import NamedTuple
 
 import ipywidgets as widgets
 import numpy as np
@@ -32,19 +42,27 @@ import pyvista as pv
 
 from . import plot, scene
 from .keyframes import (
+    KEY_TIME_TOLERANCE,
     Animation,
     KeyframeError,
     default_animation,
     dumps_animation,
     loads_animation,
 )
+from .keyframes import MAX_KEY_TIME as _MODEL_MAX_KEY_TIME
 from .mesh import Mesh, default_mesh, load_mesh
 from .render import follow_camera, frame_motion, render_animation
-from .widgets._base import Explorer, guarded, in_scene_thread
+from .widgets._base import Explorer, _printable, describe, guarded, in_scene_thread, transaction
 from .widgets.application import FramePlayer
 
 __all__ = [
     "Studio",
+    "StudioState",
+    "check_animation",
+    "check_mesh",
+    "MAX_KEY_TIME",
+    "MAX_FRAMES",
+    "MAX_VALUE",
     "key_times",
     "component_labels",
     "component_colors",
@@ -57,6 +75,12 @@ __all__ = [
 COMPONENT_COLORS = (scene.COLORS["x"], scene.COLORS["y"], scene.COLORS["z"], "#8e44ad")
 SELECTED_COLOR = "#ff8f00"
 MESH_SUFFIXES = (".obj", ".ply", ".stl")
+#: The latest key time the studio takes (s): the model's limit (a day), kfanim.keyframes.
+MAX_KEY_TIME = _MODEL_MAX_KEY_TIME
+#: The most frames an animation may have in the studio (duration * fps + 1).
+MAX_FRAMES = 200_000
+#: The largest magnitude of a value (a key, or the curve between keys) the studio shows.
+MAX_VALUE = 1e6
 
 
 # -- the computations the studio shows (no widgets: unit tests call them) ------------------
@@ -130,6 +154,111 @@ def _data_link(data: bytes, mime: str, filename: str, label: str) -> str:
     )
 
 
+def last_frame(animation: Animation) -> int:
+    """The index of the frame at the end of ``animation`` (at least 1)."""
+    return max(1, int(round(animation.duration * animation.fps)))
+
+
+def _finite_number(value, what: str) -> float:
+    """``value`` as a float, or a KeyframeError naming ``what`` unless it is a finite number."""
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+        raise KeyframeError(f"{what} must be a number; got {value!r}")
+    if not math.isfinite(float(value)):
+        raise KeyframeError(f"{what} must be a finite number; got {value!r}")
+    return float(value)
+
+
+def _default_track(animation: Animation) -> str:
+    names = list(animation.tracks)
+    if not names:
+        raise KeyframeError("the studio needs an animation with at least one track")
+    return "position" if "position" in names else names[0]
+
+
+def _sample_times(animation: Animation, *counts: int) -> np.ndarray:
+    """Every time the studio evaluates: each frame, the keys and the drawn samples."""
+    duration = animation.duration
+    frames = np.arange(last_frame(animation) + 1) / animation.fps
+    drawn = [np.linspace(0.0, max(duration, 1e-9), count) for count in counts]
+    keys = [track.times for track in animation.tracks.values()]
+    return np.unique(np.concatenate([frames, *drawn, *keys]))
+
+
+def check_animation(animation: Animation) -> None:
+    """Raise ``KeyframeError`` unless the studio can show, scrub, play and save ``animation``.
+
+    It needs a track; key times up to ``MAX_KEY_TIME``; at most ``MAX_FRAMES`` frames; a
+    name and track names that can be saved as UTF-8 JSON; and, at every frame, key and drawn
+    sample, finite values of magnitude up to ``MAX_VALUE`` and a finite pose.
+    """
+    if not isinstance(animation, Animation):
+        raise TypeError(f"expected an Animation; got {type(animation).__name__}")
+    _default_track(animation)
+    for track in animation.tracks.values():
+        if track.end > MAX_KEY_TIME:
+            raise KeyframeError(
+                f"track {_printable(track.name)!r}: key {len(track)} at t = {track.end:g} s is "
+                f"later than the studio's latest key time, {MAX_KEY_TIME:g} s"
+            )
+    frames = last_frame(animation) + 1
+    if frames > MAX_FRAMES:
+        raise KeyframeError(
+            f"{animation.duration:g} s at {animation.fps:g} fps is {frames:,} frames; the studio "
+            f"plays at most {MAX_FRAMES:,}"
+        )
+    try:
+        dumps_animation(animation).encode("utf-8")
+    except UnicodeError as exc:
+        raise KeyframeError(
+            f"the animation cannot be saved as UTF-8 JSON ({exc.reason}): its name or a track "
+            f"name holds {exc.object[exc.start : exc.end]!r}"
+        ) from None
+    times = _sample_times(animation, Studio.GRAPH_SAMPLES, Studio.PATH_SAMPLES)
+    with np.errstate(all="ignore"):
+        for track in animation.tracks.values():
+            _check_finite(f"track {track.name!r}", times, lambda t, track=track: track(t))
+        _check_finite("the pose", times, animation.pose)
+
+
+def _check_finite(what: str, times: np.ndarray, evaluate) -> None:
+    """``evaluate(times)`` must give finite numbers up to ``MAX_VALUE`` in magnitude."""
+    try:
+        values = np.asarray(evaluate(times), dtype=float).reshape(times.size, -1)
+    except (ArithmeticError, ValueError) as exc:
+        raise KeyframeError(f"{what} cannot be evaluated: {describe(exc)}") from None
+    bad = ~np.isfinite(values) | (np.abs(values) > MAX_VALUE)
+    if bad.any():
+        row, column = np.argwhere(bad)[0]
+        raise KeyframeError(
+            f"{what} reaches {values[row, column]:g} at t = {times[row]:.4g} s; the studio shows "
+            f"values up to {MAX_VALUE:g} in magnitude"
+        )
+
+
+def check_mesh(mesh: Mesh) -> None:
+    """Raise ``ValueError`` unless the studio can pose and draw ``mesh``."""
+    if not isinstance(mesh, Mesh):
+        raise TypeError(f"expected a Mesh; got {type(mesh).__name__}")
+    vertices = np.asarray(mesh.vertices, dtype=float)
+    if vertices.size == 0 or not np.isfinite(vertices).all() or np.abs(vertices).max() > MAX_VALUE:
+        raise ValueError(
+            f"the mesh's vertices must be finite numbers up to {MAX_VALUE:g} in magnitude"
+        )
+
+
+class StudioState(NamedTuple):
+    """Everything a Studio edit may change; a refused edit leaves all of it as it was."""
+
+    animation: Animation
+    mesh: Mesh
+    time: float
+    selected: tuple[str, int] | None
+    track_name: str
+    ghost_every: float
+    show_path: bool
+    follow: bool
+
+
 def _row_value(track, values: np.ndarray):
     """A key value in the shape the track takes (d values)."""
     return np.asarray(values, dtype=float).reshape(track.dimension)
@@ -166,11 +295,13 @@ class Studio(FramePlayer, Explorer):
             raise TypeError(f"animation must be a kfanim Animation; got {type(animation).__name__}")
         if not isinstance(mesh, Mesh):
             raise TypeError(f"mesh must be a kfanim Mesh; got {type(mesh).__name__}")
+        check_animation(animation)
+        check_mesh(mesh)
         self.animation = animation
         self.mesh = mesh
         self.time = 0.0
         self.selected: tuple[str, int] | None = None
-        self.track_name = self._default_track()
+        self.track_name = _default_track(animation)
         self.edits = 0
         self.last_render: Path | None = None
         self._syncing = False
@@ -179,6 +310,7 @@ class Studio(FramePlayer, Explorer):
         self._build_controls()
         self._build_figure()
         self._build_scene(size)
+        self._shown_mesh = mesh
         self.view = self._layout()
         self._sync_controls()
         self._refresh(full=True)
@@ -188,12 +320,6 @@ class Studio(FramePlayer, Explorer):
         )
 
     # -- building ------------------------------------------------------------------------
-    def _default_track(self) -> str:
-        names = list(self.animation.tracks)
-        if not names:
-            raise KeyframeError("the studio needs an animation with at least one track")
-        return "position" if "position" in names else names[0]
-
     def _build_controls(self) -> None:
         self._build_time_controls()
         self._build_key_controls()
@@ -417,7 +543,8 @@ class Studio(FramePlayer, Explorer):
 
     @property
     def last_frame(self) -> int:
-        return max(1, int(round(self.animation.duration * self.animation.fps)))
+        """The frame slider's last frame: the end of the animation."""
+        return last_frame(self.animation)
 
     def _sync_controls(self) -> None:
         """Slider ranges, choosers and key fields from the current state (no callbacks)."""
@@ -480,7 +607,7 @@ class Studio(FramePlayer, Explorer):
             if name not in self.animation.tracks or index >= len(self.animation.tracks[name]):
                 self.selected = None
         if self.track_name not in self.animation.tracks:
-            self.track_name = self._default_track()
+            self.track_name = _default_track(self.animation)
         self._sync_controls()
         self._update_timeline()
         limits_changed = self._update_graph(refit=full)
@@ -632,45 +759,113 @@ class Studio(FramePlayer, Explorer):
             f"({self.animation.fps:g} fps)"
         )
 
-    # -- editing (each goes through one immutable method) ---------------------------------
-    def _commit(self, animation: Animation, message: str | None = None, full: bool = True):
-        """Make ``animation`` the current one (the only place it changes) and redraw."""
-        if not isinstance(animation, Animation):
-            raise TypeError(f"expected an Animation; got {type(animation).__name__}")
-        self.animation = animation
-        self.edits += 1
-        self._refresh(full=full)
+    # -- the state and its one transaction ------------------------------------------------
+    def state_snapshot(self) -> StudioState:
+        """The whole state: what a refused edit leaves exactly as it was."""
+        return StudioState(
+            self.animation,
+            self.mesh,
+            self.time,
+            self.selected,
+            self.track_name,
+            float(self.ghost_every.value),
+            bool(self.show_path.value),
+            bool(self.follow.value),
+        )
+
+    def restore(self, state: StudioState) -> None:
+        """Go back to ``state`` (after a refused edit): data, controls and pictures."""
+        moved = state.animation is not self.animation or state.mesh is not self.mesh
+        self._shown_mesh = None  # rebuild the render model too: the failure may have been there
+        self._swap(state, frame=moved)
+
+    def _swap(self, state: StudioState, frame: bool = False, view: str = "full") -> None:
+        """Make ``state`` the current one and show it: the only place the state changes.
+
+        ``view`` says what to redraw: "full", "edit" (an edit while dragging), "selection" or
+        "time". Run inside a transaction (``@transaction`` or ``@guarded``): if showing it
+        fails, the transaction swaps the previous state back.
+        """
+        refit = state.track_name != self.track_name
+        with self.restoring():
+            self.animation, self.mesh = state.animation, state.mesh
+            self.time, self.selected, self.track_name = state.time, state.selected, state.track_name
+            self.ghost_every.value = state.ghost_every
+            self.show_path.value = state.show_path
+            self.follow.value = state.follow
+        if self.mesh is not self._shown_mesh:
+            self.body.copy_from(scene.polydata(self.mesh))
+            self._body_points = np.empty((self.mesh.vertices.shape[0], 3))
+            self._shown_mesh = self.mesh
+        if frame and not self.follow.value:
+            self._frame_camera()
+        if view == "time":
+            self._sync_controls()
+            self._show_time()
+        elif view == "selection":
+            self._sync_controls()
+            self._update_graph(refit=refit)
+            self._update_timeline()
+            self._show_time(redraw=refit)
+        else:
+            self._refresh(full=view == "full")
+
+    def _checked_state(self, **changes) -> StudioState:
+        """The current state with ``changes``, validated (animation, selection, time, ...)."""
+        state = self.state_snapshot()._replace(**changes)
+        if state.animation is not self.animation:
+            check_animation(state.animation)
+        if state.mesh is not self.mesh:
+            check_mesh(state.mesh)
+        tracks = state.animation.tracks
+        if state.track_name not in tracks:
+            state = state._replace(track_name=_default_track(state.animation))
+        if state.selected is not None:
+            name, index = state.selected
+            if name not in tracks or not 0 <= index < len(tracks[name]):
+                state = state._replace(selected=None)
+        time = _finite_number(state.time, "time")
+        return state._replace(time=float(np.clip(time, 0.0, state.animation.duration)))
+
+    def _commit(self, message: str | None = None, frame=False, view="full", **changes) -> None:
+        """Validate the state with ``changes``, swap it in, show it; then say what was done."""
+        self._swap(self._checked_state(**changes), frame=frame, view=view)
+        if "animation" in changes:
+            self.edits += 1
         if message:
             self.show_info(message)
 
+    # -- editing (each is one transaction; the model's methods build the new animation) --
+    @transaction("set the time")
     def set_time(self, time: float) -> None:
         """Show the animation at ``time`` (s), clamped to [0, duration]."""
-        self._move_sliders(time)
-        self._show_time()
+        time = _finite_number(time, "time")
+        self._commit(time=float(np.clip(time, 0.0, self.animation.duration)), view="time")
 
+    @transaction(lambda self, track_name, index: f"select key {index!r} of {track_name!r}")
     def select_key(self, track_name: str, index: int) -> None:
         """Select key ``index`` of a track (its values go into the key fields)."""
-        if track_name not in self.animation.tracks:
+        if not isinstance(track_name, str) or track_name not in self.animation.tracks:
             raise KeyframeError(
                 f"there is no track {track_name!r}; tracks: {', '.join(self.animation.tracks)}"
             )
         track = self.animation.tracks[track_name]
-        if not isinstance(index, int | np.integer) or not 0 <= index < len(track):
+        integer = isinstance(index, int | np.integer) and not isinstance(index, bool)
+        if not integer or not 0 <= index < len(track):
             raise KeyframeError(
                 f"track {track_name!r} has keys 0 to {len(track) - 1}; got index = {index!r}"
             )
-        index = int(index)
-        self.selected = (track_name, index)
-        if track_name != self.track_name:
-            self.track_name = track_name
-            self._sync_controls()
-            self._update_graph(refit=True)
-            self._update_timeline()
-            self._show_time(redraw=True)
-        else:
-            self._sync_key_fields()
-            self._update_selected_markers()
-            self.blitter.update()
+        self._commit(selected=(track_name, int(index)), track_name=track_name, view="selection")
+
+    @transaction("choose a track")
+    def choose_track(self, track_name: str) -> None:
+        """Show ``track_name`` in the graph editor (the selection is kept on that track only)."""
+        if not isinstance(track_name, str) or track_name not in self.animation.tracks:
+            raise KeyframeError(
+                f"there is no track {track_name!r}; tracks: {', '.join(self.animation.tracks)}"
+            )
+        selected = self.selected if self.selected and self.selected[0] == track_name else None
+        self._commit(track_name=track_name, selected=selected)
 
     def _selected_track(self):
         if self.selected is None:
@@ -678,70 +873,126 @@ class Studio(FramePlayer, Explorer):
         name, index = self.selected
         return self.animation.tracks[name], index
 
+    @transaction(lambda self: f"add a key to {self.track_name}")
     def add_key(self) -> None:
         """Key the chosen track at the current time with its current (interpolated) value."""
         track = self.track
         time = round(self.time, 9)
+        same = np.flatnonzero(np.abs(track.times - time) <= KEY_TIME_TOLERANCE)
+        if same.size:  # nothing to add: the key is there already
+            index = int(same[0])
+            self._commit(
+                f"{track.name} has a key at {time:.2f} s already (key {index + 1}): selected it",
+                selected=(track.name, index),
+                view="selection",
+            )
+            return
         new = track.with_key(time, track(time))
         index = int(np.argmin(np.abs(new.times - time)))
-        self.selected = (track.name, index)
-        self._commit(self.animation.with_track(new), f"added a key to {track.name} at {time:.2f} s")
+        self._commit(
+            f"added a key to {track.name} at {time:.2f} s (key {index + 1} of {len(new)})",
+            animation=self.animation.with_track(new),
+            selected=(track.name, index),
+        )
 
+    @transaction("delete the selected key")
     def delete_key(self) -> None:
         """Delete the selected key."""
         track, index = self._selected_track()
         new = track.without_key(index)
-        self.selected = None
-        self._commit(self.animation.with_track(new), f"deleted key {index + 1} of {track.name}")
+        self._commit(
+            f"deleted key {index + 1} of {track.name}",
+            animation=self.animation.with_track(new),
+            selected=None,
+        )
 
+    @transaction(
+        lambda self, *args, **kwargs: (
+            "move the selected key"
+            if self.selected is None
+            else f"move key {self.selected[1] + 1} of {self.selected[0]}"
+        )
+    )
     def move_key(self, time: float | None = None, value=None) -> None:
         """Move the selected key to ``time`` and/or give it ``value`` (data units: radians)."""
         track, index = self._selected_track()
-        time = float(track.times[index]) if time is None else float(time)
+        time = float(track.times[index]) if time is None else _finite_number(time, "time")
+        if time > MAX_KEY_TIME:
+            raise KeyframeError(
+                f"track {track.name!r}: time = {time:g} s is later than the studio's latest key "
+                f"time, {MAX_KEY_TIME:g} s"
+            )
         value = None if value is None else _row_value(track, value)
         new = track.with_key_moved(index, time, value)
         new_index = int(np.argmin(np.abs(new.times - time)))
-        candidate = self.animation.with_track(new)
-        self.selected = (track.name, new_index)
-        self._commit(candidate, full=self._drag is None)
+        self._commit(
+            animation=self.animation.with_track(new),
+            selected=(track.name, new_index),
+            view="full" if self._drag is None else "edit",
+        )
 
+    @transaction(lambda self, name: f"{self.track_name}: {name!r} interpolation")
     def set_interpolation(self, name: str) -> None:
         """Interpolate the chosen track with ``name`` (one of ``Track.INTERPOLATIONS``)."""
         track = self.track
+        choices = track.INTERPOLATIONS[track.kind]
+        if not isinstance(name, str) or name not in choices:
+            raise KeyframeError(
+                f"interpolation = {name!r} is not one for a {track.kind} track; use one of "
+                f"{', '.join(choices)}"
+            )
         new = track.with_interpolation(name)
-        self._commit(self.animation.with_track(new), f"{track.name}: {name} interpolation")
+        self._commit(
+            f"{track.name}: {name} interpolation", animation=self.animation.with_track(new)
+        )
 
+    @transaction("set the onion skin")
+    def set_ghosts(self, every: float) -> None:
+        """Show a ghost of the mesh every ``every`` seconds (0: none)."""
+        every = _finite_number(every, "ghosts every")
+        if not self.ghost_every.min <= every <= self.ghost_every.max:
+            raise KeyframeError(
+                f"ghosts every = {every:g} s must lie in {self.ghost_every.min:g} to "
+                f"{self.ghost_every.max:g} s"
+            )
+        self._commit(f"a ghost every {every:g} s" if every > 0 else "no ghosts", ghost_every=every)
+
+    @transaction("load an animation file")
     def load_animation_bytes(self, data: bytes, name: str = "<upload>") -> None:
         """Replace the animation by the one in ``data`` (validated); unchanged if invalid."""
+        name = _printable(str(name))
         if len(data) > self.MAX_ANIMATION_BYTES:
             raise KeyframeError(
                 f"{name}: the file is too large: {len(data):,} bytes; the studio takes at most "
                 f"{self.MAX_ANIMATION_BYTES:,}"
             )
         animation = loads_animation(bytes(data), source=name, max_bytes=self.MAX_ANIMATION_BYTES)
-        self.set_animation(animation, f"loaded {name}")
+        try:
+            check_animation(animation)
+        except KeyframeError as exc:
+            raise KeyframeError(f"{name}: {exc}") from exc
+        self._open(animation, f"loaded {name}")
 
+    @transaction("open the animation")
     def set_animation(self, animation: Animation, message: str | None = None) -> None:
         """Start over with another animation (selection cleared, camera framed anew)."""
+        self._open(animation, message or f"animation {_printable(animation.name)!r}")
+
+    def _open(self, animation: Animation, message: str) -> None:
         if not isinstance(animation, Animation):
             raise TypeError(f"expected an Animation; got {type(animation).__name__}")
-        if not animation.tracks:
-            raise KeyframeError("the studio needs an animation with at least one track")
-        self.selected = None
-        previous, self.animation = self.animation, animation
-        self.track_name = (
-            self._default_track() if self.track_name not in animation.tracks else self.track_name
+        self._commit(
+            message,
+            frame=True,
+            animation=animation,
+            selected=None,
+            time=min(self.time, animation.duration),
         )
-        self.time = min(self.time, animation.duration)
-        try:
-            self._frame_camera()
-        except Exception:
-            self.animation = previous
-            raise
-        self._commit(animation, message or f"animation {animation.name!r}")
 
+    @transaction("load a mesh file")
     def load_mesh_bytes(self, data: bytes, name: str) -> None:
         """Replace the mesh by the OBJ, PLY or STL file in ``data``; unchanged if invalid."""
+        name = _printable(str(name))
         suffix = Path(name).suffix.lower()
         if suffix not in MESH_SUFFIXES:
             raise ValueError(
@@ -760,20 +1011,34 @@ class Studio(FramePlayer, Explorer):
             raise ValueError(str(exc).replace(str(path), name)) from None
         finally:
             path.unlink(missing_ok=True)
-        self.set_mesh(mesh, f"loaded mesh {name}: {mesh.vertices.shape[0]} vertices")
+        self._show_mesh(mesh, f"loaded mesh {name}: {mesh.vertices.shape[0]} vertices")
 
+    @transaction("show the mesh")
     def set_mesh(self, mesh: Mesh, message: str | None = None) -> None:
         """Show another mesh (the render model is rebuilt; the animation stays)."""
+        self._show_mesh(mesh, message)
+
+    def _show_mesh(self, mesh: Mesh, message: str | None) -> None:
         if not isinstance(mesh, Mesh):
             raise TypeError(f"expected a Mesh; got {type(mesh).__name__}")
-        self.body.copy_from(scene.polydata(mesh))
-        self.mesh = mesh
-        self._body_points = np.empty((mesh.vertices.shape[0], 3))
-        self._frame_camera()
-        self._update_ghosts()
-        self._show_time()
-        if message:
-            self.show_info(message)
+        self._commit(message, frame=True, mesh=mesh)
+
+    @transaction("start over with the bundled default")
+    def start_over(self) -> None:
+        """The bundled animation and airplane, time 0, no ghosts: from any state."""
+        animation = default_animation()
+        self._commit(
+            "the bundled default animation and airplane",
+            frame=True,
+            animation=animation,
+            mesh=default_mesh(),
+            time=0.0,
+            selected=None,
+            track_name=_default_track(animation),
+            ghost_every=0.0,
+            show_path=True,
+            follow=False,
+        )
 
     def render_file(self, suffix: str = ".gif", size: tuple[int, int] | None = None) -> Path:
         """Render the animation to a GIF or MP4 in the studio's scratch folder; offer it."""
@@ -794,7 +1059,7 @@ class Studio(FramePlayer, Explorer):
         self.show_info(f"rendered {name}: {path.stat().st_size / 1024:.0f} kB")
         return path
 
-    # -- callbacks (guarded: an error becomes the message line) ---------------------------
+    # -- callbacks (guarded: one transaction each; an error becomes the message line) -----
     @in_scene_thread
     @guarded
     def show_frame(self) -> None:
@@ -804,24 +1069,14 @@ class Studio(FramePlayer, Explorer):
     @in_scene_thread
     @guarded
     def _on_track(self, change) -> None:
-        if self._syncing or change["new"] is None:
-            return
-        self.track_name = change["new"]
-        if self.selected is not None and self.selected[0] != self.track_name:
-            self.selected = None
-        self._refresh(full=False)
-        self._update_graph(refit=True)
-        self._show_time(redraw=True)
+        if not self._syncing:
+            self.choose_track(change["new"])
 
     @in_scene_thread
     @guarded
     def _on_interpolation(self, change) -> None:
-        if self._syncing or change["new"] is None or change["new"] == self.track.interpolation:
-            return
-        try:
+        if not self._syncing and change["new"] != self.track.interpolation:
             self.set_interpolation(change["new"])
-        finally:
-            self._sync_controls()
 
     @in_scene_thread
     @guarded
@@ -836,36 +1091,31 @@ class Studio(FramePlayer, Explorer):
     @in_scene_thread
     @guarded
     def _on_key_time(self, change) -> None:
-        if self._syncing or self.selected is None:
-            return
-        try:
+        if not self._syncing and self.selected is not None:
             self.move_key(time=change["new"])
-        finally:
-            self._sync_key_fields()
 
     @in_scene_thread
     @guarded
     def _on_key_value(self, change) -> None:
         if self._syncing or self.selected is None:
             return
-        try:
-            track, index = self._selected_track()
-            component = self.key_fields.index(change["owner"])
-            shown = to_display(track, track.values[index]).copy()
-            shown[component] = change["new"]
-            self.move_key(value=from_display(track, shown))
-        finally:
-            self._sync_key_fields()
+        track, index = self._selected_track()
+        component = self.key_fields.index(change["owner"])
+        shown = to_display(track, track.values[index]).copy()
+        shown[component] = change["new"]
+        self.move_key(value=from_display(track, shown))
 
     @in_scene_thread
     @guarded
     def _on_ghosts(self, change) -> None:
-        self._update_ghosts()
-        self._show_time()
+        if not self._syncing:
+            self.set_ghosts(change["new"])
 
     @in_scene_thread
     @guarded
     def _on_follow(self, change) -> None:
+        if self._syncing:
+            return
         if not change["new"]:
             self._frame_camera()
         self._show_time()
@@ -873,6 +1123,8 @@ class Studio(FramePlayer, Explorer):
     @in_scene_thread
     @guarded
     def _on_show_path(self, change) -> None:
+        if self._syncing:
+            return
         self._update_path()
         self._show_time()
 
@@ -880,11 +1132,18 @@ class Studio(FramePlayer, Explorer):
         """Pass the uploaded file's bytes and name to ``load``, then empty the upload button."""
         if not change["new"]:
             return
-        entry = change["new"][0]
         try:
-            load(bytes(entry["content"]), str(entry.get("name", "<upload>")))
+            entry = change["new"][0]
+            name = entry.get("name", "<upload>") if isinstance(entry, dict) else "<upload>"
+            content = entry["content"] if isinstance(entry, dict) else entry
+            try:
+                data = bytes(content)
+            except (TypeError, ValueError) as exc:
+                raise KeyframeError(f"{_printable(str(name))}: the upload holds no bytes") from exc
+            load(data, str(name))
         finally:
-            upload.value = ()
+            with self.restoring():
+                upload.value = ()
 
     @in_scene_thread
     @guarded
@@ -899,8 +1158,7 @@ class Studio(FramePlayer, Explorer):
     @in_scene_thread
     @guarded
     def _on_default(self, _button) -> None:
-        self.set_mesh(default_mesh())
-        self.set_animation(default_animation(), "the bundled default animation and airplane")
+        self.start_over()
 
     @guarded
     def _on_render(self, _button) -> None:

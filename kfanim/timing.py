@@ -33,6 +33,8 @@ __all__ = [
     "ease",
     "retime",
     "ArcLength",
+    "MAX_ARC_SAMPLES",
+    "MAX_ARC_REFINE",
 ]
 
 
@@ -133,6 +135,10 @@ def retime(
     start, end = _number("start", start), _number("end", end)
     if not end > start:
         raise ValueError(f"end must be > start; got start = {start!r}, end = {end!r}")
+    if not math.isfinite(end - start):
+        raise ValueError(
+            f"end - start must lie within the float range; got start = {start!r}, end = {end!r}"
+        )
     t = check_finite("t", as_float_array("t", t))
     u = np.clip((t - start) / (end - start), 0.0, 1.0)
     return start + (end - start) * _easing(easing)(u)
@@ -159,6 +165,8 @@ def _curve_domain(curve, t0, t1) -> tuple[float, float]:
     t0, t1 = float(t0), float(t1)
     if not t1 > t0:
         raise ValueError(f"t1 must be > t0; got t0 = {t0!r}, t1 = {t1!r}")
+    if not math.isfinite(t1 - t0):
+        raise ValueError(f"t1 - t0 must lie within the float range; got t0 = {t0!r}, t1 = {t1!r}")
     low, high = domain
     if not getattr(curve, "holds_ends", True) and (t0 < low or t1 > high):
         raise ValueError(
@@ -191,8 +199,28 @@ def _table_times(curve, t0: float, t1: float, samples: int) -> np.ndarray:
 
 
 def _as_points(values: np.ndarray, count: int) -> np.ndarray:
-    """Curve values as (m, d) points (scalar curves: d = 1)."""
-    return np.asarray(values, dtype=float).reshape(count, -1)
+    """Curve values as (m, d) points (scalar curves: d = 1), checked finite: a user's curve
+    may return anything."""
+    points = as_float_array("curve(t)", values)
+    if points.size % max(count, 1) or (count and points.size == 0):
+        raise ValueError(
+            f"curve(t) must return one value or point per time ({count}); got shape {points.shape}"
+        )
+    return check_finite("curve(t)", points.reshape(count, -1))
+
+
+def _norms(vectors: np.ndarray) -> np.ndarray:
+    """Row lengths of (m, d), scaled by the largest entry of each row: no overflow for
+    entries of 1e200, no underflow for 1e-200."""
+    peak = np.abs(vectors).max(axis=1) if vectors.shape[1] else np.zeros(vectors.shape[0])
+    safe = np.where(peak > 0, peak, 1.0)
+    with np.errstate(over="ignore"):
+        return np.linalg.norm(vectors / safe[:, None], axis=1) * peak
+
+
+#: Most table intervals of an ``ArcLength`` (a lesson uses the default 2048) and Newton steps.
+MAX_ARC_SAMPLES = 1 << 17
+MAX_ARC_REFINE = 50
 
 
 class ArcLength:
@@ -208,6 +236,9 @@ class ArcLength:
     like Simpson's rule but never evaluating P' on a key, where it jumps) (``method =
     "gauss"``); otherwise the sum of chord lengths ``|P(t_{k+1}) - P(t_k)|`` (``method =
     "chords"``).
+
+    ``samples`` is at most ``MAX_ARC_SAMPLES`` and ``refine`` at most ``MAX_ARC_REFINE``; a
+    curve whose length overflows the float range raises ``ValueError``.
 
     ``time_at(s)`` inverts the table by linear interpolation, then takes ``refine`` Newton
     steps ``t <- t - (s(t) - s) / |P'(t)|`` (Gauss method only).
@@ -227,8 +258,8 @@ class ArcLength:
                 f"Track); got {curve!r:.60}"
             )
         self.curve = curve
-        self.samples = check_integer("samples", samples, 2)
-        self.refine = check_integer("refine", refine, 0)
+        self.samples = check_integer("samples", samples, 2, MAX_ARC_SAMPLES)
+        self.refine = check_integer("refine", refine, 0, MAX_ARC_REFINE)
         self.t0, self.t1 = _curve_domain(curve, t0, t1)
         self.method = "gauss" if callable(getattr(curve, "derivative", None)) else "chords"
         self.times = _table_times(curve, self.t0, self.t1, self.samples)
@@ -236,8 +267,15 @@ class ArcLength:
             pieces = self._integral(self.times[:-1], self.times[1:])
         else:
             points = self._points(self.times)
-            pieces = np.linalg.norm(np.diff(points, axis=0), axis=1)
-        self.lengths = np.concatenate([[0.0], np.cumsum(pieces)])
+            with np.errstate(over="ignore", invalid="ignore"):
+                pieces = _norms(np.diff(points, axis=0))
+        with np.errstate(over="ignore", invalid="ignore"):
+            self.lengths = np.concatenate([[0.0], np.cumsum(pieces)])
+        if not np.isfinite(self.lengths[-1]):
+            raise ValueError(
+                f"curve is too long: its arc length over [{self.t0:g}, {self.t1:g}] overflows "
+                f"the float range; scale its values down"
+            )
         self.lengths.flags.writeable = False
         self.times.flags.writeable = False
 
@@ -254,11 +292,12 @@ class ArcLength:
         t = check_finite("t", as_float_array("t", t))
         flat = t.ravel()
         velocity = _as_points(self.curve.derivative(flat), flat.size)
-        return np.linalg.norm(velocity, axis=1).reshape(t.shape)
+        return _norms(velocity).reshape(t.shape)
 
     def _integral(self, start: np.ndarray, end: np.ndarray) -> np.ndarray:
         """``integral_start^end |P'|`` by 3-point Gauss-Legendre (exact for degree 5)."""
-        middle, half = 0.5 * (start + end), 0.5 * (end - start)
+        half = 0.5 * (end - start)
+        middle = start + half  # not (start + end) / 2: that overflows for huge times
         nodes = middle[None, :] + half[None, :] * _GAUSS_NODES[:, None]
         speeds = self.speed(nodes.ravel()).reshape(nodes.shape)
         return half * (_GAUSS_WEIGHTS @ speeds)
@@ -273,7 +312,8 @@ class ArcLength:
             piece = self._integral(start, flat)
         else:
             both = self._points(np.concatenate([start, flat]))
-            piece = np.linalg.norm(both[flat.size :] - both[: flat.size], axis=1)
+            with np.errstate(over="ignore", invalid="ignore"):
+                piece = _norms(both[flat.size :] - both[: flat.size])
         result = self.lengths[index] + piece
         return result.reshape(t.shape)[()] if t.ndim == 0 else result
 

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import sys
 import textwrap
+from dataclasses import dataclass
 from pathlib import Path
+from typing import ClassVar
 
 import pytest
 
@@ -133,7 +135,11 @@ def test_a_failing_module_is_reported_and_the_others_still_run(fake_package, cap
     assert [row.name for row in rows] == ["ok", "ok view"]
     assert [(f.module, f.error) for f in failures] == [
         ("bench_broken", "RuntimeError: boom"),
-        ("bench_wrong", "TypeError: run() returned 42; expected Comparison or Latency rows"),
+        (
+            "bench_wrong",
+            "TypeError: run() returned 42; expected Comparison or Latency rows (or "
+            "rows with HEADER, cells() and met)",
+        ),
     ]
     assert "Traceback" in capsys.readouterr().err
 
@@ -145,3 +151,50 @@ def test_main_exits_non_zero_when_a_module_fails(fake_package, monkeypatch, caps
     assert runner.main(["--quick"]) == 1
     out = capsys.readouterr().out
     assert "FAILED bench_broken: RuntimeError: boom" in out
+
+
+@dataclass
+class FakeCost:
+    """A row kind of a module's own: it names its columns and formats its cells."""
+
+    name: str
+    seconds: float
+    HEADER: ClassVar[tuple[str, ...]] = ("file load", "size", "time", "target")
+
+    @property
+    def met(self) -> bool:
+        return self.seconds <= 1.0
+
+    def cells(self) -> list[str]:
+        return [self.name, "4 MB", runner.format_duration(self.seconds), "<= 1 s"]
+
+
+def test_rows_that_describe_themselves_get_a_table_of_their_own():
+    rows = [*fake_rows()[:1], FakeCost("obj 4 MB", 0.5), FakeCost("ply 4 MB", 2.0)]
+    assert all(runner.is_row(row) for row in rows) and not runner.is_row(42)
+    lines = runner.format_table(rows).splitlines()
+    header = next(line for line in lines if line.startswith("file load"))
+    assert [c.strip() for c in header.split("|")] == ["file load", "size", "time", "target", "met"]
+    row = next(line for line in lines if line.startswith("ply 4 MB"))
+    assert [c.strip() for c in row.split("|")] == ["ply 4 MB", "4 MB", "2 s", "<= 1 s", "NO"]
+    assert len({line.index("|") for line in lines if "|" in line}) == 1
+    assert lines[-1] == "targets met: 2, not met: 1"
+
+
+def test_the_loader_benchmark_rows_and_its_adversarial_files():
+    """Not the speed: the targets' logic, and that every adversarial file is refused."""
+    from benchmarks import bench_loaders as bl
+    from kfanim.mesh import loads_mesh
+
+    fast = bl.LoadCost("ply", 4_000_000, 0.1, 20_000_000)
+    assert fast.met and not bl.LoadCost("ply", 4_000_000, 8.0, 20_000_000).met
+    assert not bl.LoadCost("ply", 1_000_000, 0.1, 900_000_000).met  # memory beyond 16x
+    assert bl.LoadCost("claim", 204, 1e-4, 5_000, True, True).met
+    assert not bl.LoadCost("claim", 204, 17.0, 2.9e9, True, True).met
+    assert fast.cells()[:3] == ["ply", "4 MB", "100 ms"]
+    suffixes = {"PLY": ".ply", "STL": ".stl", "OBJ": ".obj"}
+    for name, data in bl.adversarial_files().items():
+        with pytest.raises(ValueError):
+            loads_mesh(data, f"x{suffixes[name[:3]]}")
+    mesh = bl.grid_mesh(4)
+    assert (mesh.n_vertices, mesh.n_faces) == (16, 18)

@@ -130,9 +130,10 @@ def test_camera_sees_every_posed_corner():
     [
         (["render", "out.gif", "--size", "96"], "expected WIDTHxHEIGHT such as 640x480"),
         (["render", "out.gif", "--size", "8x8"], "between 16 and 4096 pixels"),
-        (["render", "out.gif", "--fps", "-2"], r"must lie in \(0, 240\]"),
-        (["render", "out.gif", "--fps", "fast"], "expected a positive number; got 'fast'"),
-        (["render", "out.png"], r"OUT must end in \.gif or \.mp4; got 'out.png'"),
+        (["render", "out.gif", "--fps", "-2"], r"must lie between 0\.01 and 240 frames"),
+        (["render", "out.gif", "--fps", "fast"], "expected a number of frames per second; got"),
+        (["render", "out.gif", "--fps", "60"], r"a \.gif takes 0\.01 to 50 frames per second"),
+        (["render", "out.png"], r"usage: kfanim render.*OUT must end in \.gif or \.mp4; got"),
         (["render"], "the following arguments are required: OUT"),
         (["paint", "out.gif"], "invalid choice: 'paint'"),
         ([], "the following arguments are required: COMMAND"),
@@ -143,7 +144,7 @@ def test_bad_arguments_exit_2_with_a_clear_message(tmp_path, monkeypatch, capsys
     assert cli.main(argv) == 2
     err = capsys.readouterr().err
     assert "usage: kfanim" in err
-    assert re.search(message, err), err
+    assert re.search(message, err, re.DOTALL), err
     assert not list(tmp_path.iterdir())
 
 

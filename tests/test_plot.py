@@ -312,3 +312,51 @@ def test_dropped_frames_leave_no_stale_pixels():
     # matplotlib's own diffs (against the previous frame) leave pieces of the old line behind
     frames, final = _frames_of_a_drag(matplotlib_diffs=True)
     assert not np.array_equal(_browser_shows(frames, dropped), final)
+
+
+# -- the private contract of the fast canvas -----------------------------------------------------
+# kfanim.plot's FastCanvas replaces get_diff_image of ipympl's Canvas, which inherits it from
+# matplotlib's FigureCanvasWebAggCore, and reads and writes that method's private state. These
+# tests fail with a clear message when a matplotlib or ipympl release changes that state, so the
+# version pins in pyproject.toml can be lifted only after the workaround is checked again.
+PRIVATE_STATE = ("_png_is_old", "_force_full", "_last_buff")
+
+
+def test_upstream_diff_image_uses_the_private_state_the_fast_canvas_relies_on():
+    import inspect
+
+    from ipympl.backend_nbagg import Canvas
+    from matplotlib.backends.backend_webagg_core import FigureCanvasWebAggCore
+
+    assert issubclass(Canvas, FigureCanvasWebAggCore), (
+        "ipympl's Canvas no longer derives from matplotlib's FigureCanvasWebAggCore: "
+        "kfanim.plot's FastCanvas.get_diff_image must be checked against the new base"
+    )
+    assert "get_diff_image" not in Canvas.__dict__, (
+        "ipympl now overrides get_diff_image itself: check kfanim.plot's FastCanvas against it"
+    )
+    source = inspect.getsource(FigureCanvasWebAggCore.get_diff_image)
+    for name in PRIVATE_STATE:
+        assert f"self.{name}" in source, (
+            f"matplotlib's get_diff_image no longer uses self.{name}; kfanim.plot's FastCanvas "
+            "copies that method's bookkeeping and must be updated to the new one"
+        )
+    assert "self.set_image_mode(" in source, "set_image_mode is gone from get_diff_image"
+    draw = inspect.getsource(FigureCanvasWebAggCore.draw)
+    assert "self._png_is_old = True" in draw, (
+        "matplotlib's draw no longer marks the picture old with _png_is_old: "
+        "kfanim.plot's FastCanvas would never send a frame"
+    )
+
+
+def test_a_fresh_fast_canvas_has_the_private_state_and_sends_full_then_nothing():
+    fig = plot.new_figure((2, 1.5))
+    canvas = fig.canvas
+    for name in PRIVATE_STATE:
+        assert hasattr(canvas, name), f"ipympl's Canvas has no attribute {name} any more"
+    fig.canvas.draw()
+    canvas._png_is_old = True  # what matplotlib's draw does once a front-end shows the canvas
+    first = canvas.get_diff_image()
+    assert first is not None and first.startswith(b"\x89PNG")
+    assert canvas._png_is_old is False and canvas._force_full is False
+    assert canvas.get_diff_image() is None  # nothing changed: no frame

@@ -188,7 +188,10 @@ def test_key_time_field_moves_the_key(studio):
             lambda s, t: setattr(s.key_time, "value", -1.0),
             r"must be one finite number >= 0 \(seconds\); got -1.0",
         ),
-        (lambda s, t: setattr(s.key_fields[0], "value", float("nan")), r"is not finite"),
+        (
+            lambda s, t: setattr(s.key_fields[0], "value", float("nan")),
+            r"x = nan: must be a finite",
+        ),
     ],
     ids=["time-of-another-key", "negative-time", "nan-value"],
 )

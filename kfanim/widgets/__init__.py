@@ -7,7 +7,7 @@ explorers, pyvista on first use).
 
 from __future__ import annotations
 
-from ._base import Explorer, guarded
+from ._base import EditRefused, Explorer, guarded, transaction
 from .application import *  # noqa: F403
 from .application import __all__ as _application_all
 from .curves import *  # noqa: F403
@@ -15,4 +15,12 @@ from .curves import __all__ as _curves_all
 from .orientation import *  # noqa: F403
 from .orientation import __all__ as _orientation_all
 
-__all__ = ["Explorer", "guarded", *_curves_all, *_orientation_all, *_application_all]
+__all__ = [
+    "EditRefused",
+    "Explorer",
+    "guarded",
+    "transaction",
+    *_curves_all,
+    *_orientation_all,
+    *_application_all,
+]

@@ -705,6 +705,10 @@ class KeyPressExplorer(FramePlayer, Explorer):
         self.view = widgets.VBox([widgets.HBox([picture, legend]), self.log, self.status])
         self.view.add_class("kfanim-keypress")
 
+    def _state_controls(self) -> dict:
+        """The frame slider and the Play button show the state's time."""
+        return {"frame": self.frame, "play": self.play}
+
     # -- the lesson's task 2: transform the original, update the render model --------------
     def matrix(self) -> tuple[np.ndarray, np.ndarray]:
         """``(R, t)`` now: the animation's 3x3 times the nudges, and the position."""

@@ -207,6 +207,10 @@ class _FigureExplorer(Explorer):
         self.view = widgets.VBox([*rows, self.figure.canvas, self.status])
         self.update(full=True)
 
+    def redraw(self) -> None:
+        """Draw the whole state again (after a rolled-back edit)."""
+        self.update(full=True)
+
     def _draw(self, full: bool) -> None:
         if full:
             self.blitter.full_redraw()
