@@ -19,7 +19,7 @@ TARGET_MS = 50.0
 
 def _explorers(quick: bool):
     """(row name, factory, control, values the control sweeps through)."""
-    from kfanim.widgets import orientation as ow
+    from kfanim import widgets as ow
 
     def size(full, small):
         return {"size": small} if quick else ({"size": full} if full else {})

@@ -10,8 +10,8 @@ dependencies:
   # the package
   - numpy>=1.26
   # lessons
-  - matplotlib-base>=3.8
-  - ipympl>=0.9.4
+  - matplotlib-base>=3.8,<3.12
+  - ipympl>=0.10,<0.11
   - ipywidgets>=8.1
   - pyvista>=0.44
   - trame
@@ -28,6 +28,7 @@ dependencies:
   - pytest-xdist>=3.5
   - hypothesis>=6.100
   - nbval>=0.11
+  - jsonschema>=4.18
   - scipy>=1.12
   - ruff>=0.6
   - playwright-python>=1.45

@@ -1,14 +1,16 @@
 """kfanim: interactive lessons on key-frame animation.
 
-The core (curves, rotations, timing, keyframes, mesh) needs numpy only. The views
-(``kfanim.plot``, ``kfanim.scene``) and the explorers (``kfanim.widgets``, ``kfanim.studio``)
-load matplotlib, pyvista and ipywidgets the first time they are used.
+The core (curves, rotations, timing, keyframes, animation_format, mesh) needs numpy only. The
+views (``kfanim.plot``, ``kfanim.scene``) and the explorers (``kfanim.widgets``,
+``kfanim.studio``) load matplotlib, pyvista and ipywidgets the first time they are used.
 """
 
 from __future__ import annotations
 
 import importlib
 
+from .animation_format import *  # noqa: F403
+from .animation_format import __all__ as _format_all
 from .curves import *  # noqa: F403
 from .curves import __all__ as _curves_all
 from .keyframes import *  # noqa: F403
@@ -24,7 +26,14 @@ __version__ = "0.1.0"
 
 _LAZY = ("plot", "scene", "widgets", "studio", "cli")
 
-__all__ = [*_curves_all, *_rotations_all, *_timing_all, *_keyframes_all, *_mesh_all]
+__all__ = [
+    *_curves_all,
+    *_rotations_all,
+    *_timing_all,
+    *_keyframes_all,
+    *_format_all,
+    *_mesh_all,
+]
 
 
 def __getattr__(name: str):

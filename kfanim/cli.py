@@ -214,7 +214,7 @@ def _render(args: argparse.Namespace) -> int:
             f"{args.fps:g}"
         )
 
-    from .keyframes import default_animation, load_animation
+    from .animation_format import default_animation, load_animation
     from .mesh import default_mesh, load_mesh
 
     prog = parser.prog

@@ -1,7 +1,7 @@
 """environment.yml (conda-forge) and binder/environment.yml stay in step with pyproject.toml.
 
 pyproject.toml is the source: its dependencies plus the "lessons" and "test" extras must appear
-in environment.yml with the same minimum versions, and nothing else may (apart from python and
+in environment.yml with the same version ranges, and nothing else may (apart from python and
 pip). binder/environment.yml is the same list without the "pip: -e ." section, with python
 pinned to one minor version for repo2docker.
 """
@@ -40,7 +40,7 @@ def normalize(name: str) -> str:
 
 
 def pypi_requirements(pyproject: dict) -> dict[str, str | None]:
-    """conda-forge name -> minimum version expected, from pyproject.toml's requirements."""
+    """conda-forge name -> version range expected (">=min" or ">=min,<max"), from pyproject."""
     project = pyproject["project"]
     lines = list(project["dependencies"])
     for extra in EXTRAS:
@@ -52,23 +52,28 @@ def pypi_requirements(pyproject: dict) -> dict[str, str | None]:
         if requirement.extras:
             key += "[" + ",".join(sorted(requirement.extras)) + "]"
         minimum = [spec.version for spec in requirement.specifier if spec.operator == ">="]
+        below = [spec.version for spec in requirement.specifier if spec.operator == "<"]
         names = PYPI_TO_CONDA.get(key, [normalize(requirement.name)])
-        expected[names[0]] = minimum[0] if minimum else None
+        expected[names[0]] = (minimum[0] + (f",<{below[0]}" if below else "")) if minimum else None
         for extra_name in names[1:]:
             expected.setdefault(extra_name, None)
     return expected
 
 
 def conda_requirements(environment: dict) -> dict[str, str | None]:
-    """conda package name -> minimum version ('>=' only), pip section and python left out."""
+    """conda package name -> version range ('>=min' or '>=min,<max'), pip and python left out."""
     found: dict[str, str | None] = {}
     for entry in environment["dependencies"]:
         if isinstance(entry, dict):  # the "pip:" section
             continue
-        match = re.fullmatch(r"\s*([A-Za-z0-9_.\-]+)\s*(?:(>=|=|==)\s*([\w.*]+))?\s*", entry)
+        match = re.fullmatch(
+            r"\s*([A-Za-z0-9_.\-]+)\s*(?:(>=|=|==)\s*([\w.*]+)(,<[\w.]+)?)?\s*", entry
+        )
         if match is None:
             raise ValueError(f"environment entry {entry!r} is not 'name' or 'name>=version'")
-        name, operator, version = match.groups()
+        name, operator, version, below = match.groups()
+        if below and version:
+            version += below
         if normalize(name) in CONDA_ONLY:
             continue
         if operator not in (None, ">="):
@@ -90,8 +95,7 @@ def drift(expected: dict[str, str | None], found: dict[str, str | None]) -> list
         if name not in expected
     ]
     problems += [
-        f"{name}: minimum version {found[name]} in the environment, {expected[name]} in "
-        "pyproject.toml"
+        f"{name}: versions >={found[name]} in the environment, >={expected[name]} in pyproject.toml"
         for name in expected
         if name in found and found[name] != expected[name]
     ]
@@ -150,7 +154,7 @@ def test_drift_is_detected(pyproject, environment):
     deps.remove("trame-vtk")
     problems = drift(pypi_requirements(pyproject), conda_requirements(changed))
     assert sorted(problems) == [
-        "numpy: minimum version 2.0 in the environment, 1.26 in pyproject.toml",
+        "numpy: versions >=2.0 in the environment, >=1.26 in pyproject.toml",
         "pandas is in the environment but not in pyproject.toml",
         "scipy is in pyproject.toml but not in the environment",
         "trame-vtk is in pyproject.toml but not in the environment",
@@ -161,10 +165,12 @@ def test_drift_in_pyproject_is_detected(pyproject, environment):
     changed = copy.deepcopy(pyproject)
     changed["project"]["optional-dependencies"]["test"].append("Pytest_Timeout>=2")
     lessons = changed["project"]["optional-dependencies"]["lessons"]
-    lessons[lessons.index("matplotlib>=3.8")] = "matplotlib>=3.9"
+    lessons[lessons.index("matplotlib>=3.8,<3.12")] = "matplotlib>=3.9,<3.12"
+    lessons[lessons.index("ipympl>=0.10,<0.11")] = "ipympl>=0.10,<0.12"  # a lifted pin
     problems = drift(pypi_requirements(changed), conda_requirements(environment))
     assert sorted(problems) == [
-        "matplotlib-base: minimum version 3.8 in the environment, 3.9 in pyproject.toml",
+        "ipympl: versions >=0.10,<0.11 in the environment, >=0.10,<0.12 in pyproject.toml",
+        "matplotlib-base: versions >=3.8,<3.12 in the environment, >=3.9,<3.12 in pyproject.toml",
         "pytest-timeout is in pyproject.toml but not in the environment",
     ]
 

@@ -13,16 +13,14 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import kfanim
-from kfanim import keyframes
-from kfanim.keyframes import (
-    Animation,
-    KeyframeError,
-    Track,
+from kfanim import animation_format, keyframes
+from kfanim.animation_format import (
     default_animation,
     load_animation,
     loads_animation,
     save_animation,
 )
+from kfanim.keyframes import Animation, KeyframeError, Track
 
 VALID = {
     "format": "kfanim-animation",
@@ -99,9 +97,10 @@ def test_save_then_load_is_exact_and_the_text_is_stable(tmp_path):
     assert first.endswith("}\n") and "\n        [0.0, 0.0, 0.0],\n" in first
 
 
-def test_the_documented_example_is_what_save_animation_writes(tmp_path):
-    document = Path(__file__).parents[1] / "README.md"  # the format is documented there
-    text = document.read_text(encoding="utf-8")
+@pytest.mark.parametrize("document", ["docs/animation-format.md", "README.md"])
+def test_the_documented_example_is_what_save_animation_writes(tmp_path, document):
+    """The format's specification and the README's summary show the same, exact example."""
+    text = (Path(__file__).parents[1] / document).read_text(encoding="utf-8")
     example = text.split("```json\n", 1)[1].split("```", 1)[0]
     animation = loads_animation(example, "hop.json")
     save_animation(animation, tmp_path / "hop.json")
@@ -159,7 +158,9 @@ def animations(draw):
 @given(animation=animations())
 def test_hypothesis_round_trip_is_bit_exact(tmp_path_factory, animation):
     path = tmp_path_factory.mktemp("roundtrip") / "a.json"
-    with mock.patch.object(keyframes.os, "fsync"):  # durability is tested below; here, the bits
+    with mock.patch.object(
+        animation_format.os, "fsync"
+    ):  # durability is tested below; here, the bits
         save_animation(animation, path)
     loaded = load_animation(path)
     assert loaded == animation
@@ -400,7 +401,7 @@ def test_files_that_are_too_large(tmp_path):
     upload = json.dumps(VALID).encode()
     with pytest.raises(KeyframeError, match=r"<upload>: the file is too large"):
         loads_animation(upload, max_bytes=len(upload) - 1)
-    huge = b" " * (keyframes.DEFAULT_MAX_BYTES + 1)
+    huge = b" " * (animation_format.DEFAULT_MAX_BYTES + 1)
     with pytest.raises(KeyframeError, match=r"at most max_bytes = 5,242,880"):
         loads_animation(huge)
 
@@ -422,9 +423,11 @@ def test_from_dict_names_its_source():
 
 
 def test_the_loader_never_uses_pickle_eval_or_yaml():
-    source = Path(keyframes.__file__).read_text(encoding="utf-8")
-    for word in ("pickle", "eval(", "exec(", "yaml", "marshal"):
-        assert word not in source
+    package = Path(keyframes.__file__).parent
+    for module in ("animation_format", "keyframes", "_keyframe_checks", "_track_curves"):
+        source = (package / f"{module}.py").read_text(encoding="utf-8")
+        for word in ("pickle", "eval(", "exec(", "yaml", "marshal"):
+            assert word not in source, f"{module}.py: {word}"
 
 
 # --------------------------------------------------------------------------------------------
@@ -442,7 +445,7 @@ def test_failed_replace_leaves_the_old_file_and_no_temp_file(tmp_path, monkeypat
     def broken_replace(src, dst):
         raise OSError("disk went away")
 
-    monkeypatch.setattr(keyframes.os, "replace", broken_replace)
+    monkeypatch.setattr(animation_format.os, "replace", broken_replace)
     with pytest.raises(OSError, match="disk went away"):
         save_animation(default_animation(), path)
     assert path.read_bytes() == before
@@ -459,7 +462,7 @@ def test_save_interrupted_half_way_leaves_the_old_file(tmp_path, monkeypatch):
         file.flush()
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(keyframes, "_write_text", half_then_fail)
+    monkeypatch.setattr(animation_format, "_write_text", half_then_fail)
     with pytest.raises(KeyboardInterrupt):
         save_animation(default_animation(), path)
     assert path.read_bytes() == before
@@ -471,7 +474,7 @@ def test_failed_fsync_of_a_new_file_leaves_nothing(tmp_path, monkeypatch):
     def broken_fsync(descriptor):
         raise OSError("no space left on device")
 
-    monkeypatch.setattr(keyframes.os, "fsync", broken_fsync)
+    monkeypatch.setattr(animation_format.os, "fsync", broken_fsync)
     with pytest.raises(OSError, match="no space left"):
         save_animation(default_animation(), tmp_path / "new.json")
     assert listing(tmp_path) == []

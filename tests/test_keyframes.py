@@ -681,6 +681,17 @@ def test_import_kfanim_exports_the_keyframes_api():
         assert getattr(kf, name) is getattr(kf.keyframes, name)
 
 
+def test_the_file_format_names_are_found_in_both_modules():
+    """The format has its own module; ``from kfanim.keyframes import save_animation`` works."""
+    from kfanim import animation_format
+
+    for name in animation_format.__all__:
+        assert getattr(kf, name) is getattr(kf.keyframes, name) is getattr(animation_format, name)
+    assert kf.KeyframeError is animation_format.KeyframeError
+    with pytest.raises(AttributeError, match="has no attribute 'no_such_name'"):
+        kf.keyframes.no_such_name  # noqa: B018
+
+
 def test_the_benchmark_compares_like_with_like():
     """bench_keyframes: every track kind, and the per-frame loop computes what sample() does."""
     from benchmarks import bench_keyframes

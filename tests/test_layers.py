@@ -17,7 +17,18 @@ from pathlib import Path
 import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "kfanim"
-CORE = ("curves", "rotations", "timing", "keyframes", "mesh", "_validate")
+CORE = (
+    "curves",
+    "rotations",
+    "timing",
+    "keyframes",
+    "animation_format",
+    "mesh",
+    "_keyframe_checks",
+    "_track_curves",
+    "_validate",
+)
+PUBLIC_CORE = tuple(name for name in CORE if not name.startswith("_"))
 VIEWS = ("plot", "scene")
 HEAVY = ("matplotlib", "pyvista", "vtk", "vtkmodules", "ipywidgets", "scipy", "IPython", "trame")
 
@@ -76,7 +87,7 @@ def test_core_module_imports_numpy_and_the_standard_library_only(name):
     assert bad == [], f"kfanim/{name}.py is core (numpy and stdlib only) but imports {bad}"
 
 
-@pytest.mark.parametrize("name", CORE[:-1])
+@pytest.mark.parametrize("name", PUBLIC_CORE)
 def test_core_module_declares_its_public_names(name):
     """kfanim/__init__.py star-imports each core module, so each must define __all__."""
     tree = ast.parse((PACKAGE / f"{name}.py").read_text())
@@ -127,3 +138,25 @@ def test_the_import_checker_sees_relative_and_nested_imports(tmp_path, monkeypat
         (1, "kfanim.plot"),
         (2, "kfanim.widgets._base"),
     ]
+
+
+def test_no_widget_module_imports_the_studio():
+    """The Studio is built from the widgets, never the other way round."""
+    bad = [
+        f"{path.name} line {line}: {module}"
+        for path in sorted((PACKAGE / "widgets").glob("*.py"))
+        for line, module in imported_modules(path)
+        if module == "kfanim.studio" or module.startswith("kfanim.studio.")
+    ]
+    assert bad == [], f"kfanim/widgets imports the studio: {bad}"
+
+
+def test_every_module_of_the_studio_package_stays_above_the_core_and_views():
+    """kfanim/studio/* may import widgets, views and core; nothing below may import it."""
+    importers = [
+        f"{path.relative_to(PACKAGE)} line {line}"
+        for path in sorted(PACKAGE.glob("*.py"))
+        for line, module in imported_modules(path)
+        if module.startswith("kfanim.studio")
+    ]
+    assert importers == [], f"modules below the studio import it: {importers}"

@@ -444,8 +444,17 @@ def test_python_dash_m_help_into_a_closed_pipe_is_quiet():
 def test_ctrl_c_on_a_real_render_exits_130_and_leaves_nothing(tmp_path):
     """SIGINT to the whole process group, as a terminal's Ctrl-C sends it, mid-render."""
     out = tmp_path / "long.mp4"
+    # A terminal's program starts with Ctrl-C's default handling; a test runner's worker may
+    # ignore SIGINT, and an ignored signal is inherited (then Python never raises on it).
     process = kfanim_process(
-        "render", out, "--fps", "240", "--size", "64x48", start_new_session=True
+        "render",
+        out,
+        "--fps",
+        "240",
+        "--size",
+        "64x48",
+        start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     seen = b""
     while b" frames" not in seen:  # the progress bar: frames are being written

@@ -21,15 +21,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from kfanim import keyframes
-from kfanim.keyframes import (
-    Animation,
-    KeyframeError,
-    Track,
+from kfanim.animation_format import (
+    _DATA,
     dumps_animation,
     load_animation,
     loads_animation,
     save_animation,
 )
+from kfanim.keyframes import Animation, KeyframeError, Track
 
 SLOW = 2.0  # seconds: the hang guard for any one load (or edit) and its round trip
 OUTCOMES: collections.Counter = collections.Counter()
@@ -80,7 +79,7 @@ HOP = {
         },
     ],
 }
-DEFAULT = json.loads((keyframes._DATA / "default_animation.json").read_text(encoding="utf-8"))
+DEFAULT = json.loads((_DATA / "default_animation.json").read_text(encoding="utf-8"))
 SEEDS = {"hop": HOP, "default": DEFAULT}
 
 NASTY = [

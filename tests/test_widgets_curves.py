@@ -150,7 +150,7 @@ def test_avars_interpolation_switch_redraws_the_timeline():
 
 
 def test_avars_bad_keys_raise_at_construction():
-    avars = dict(widgets.curves.DEFAULT_AVARS)
+    avars = dict(widgets.avars.DEFAULT_AVARS)
     avars["x"] = ((0, 1, 1), (0, 1, 2), "linear")
     with pytest.raises(ValueError, match=r"times must be strictly increasing; times\[2\]"):
         widgets.avars_explorer(avars=avars)

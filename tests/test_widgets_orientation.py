@@ -14,7 +14,17 @@ import pytest
 from scipy.spatial.transform import Rotation, Slerp
 
 import kfanim as kf
-from kfanim.widgets import orientation as ow
+from kfanim.widgets._key_pair import _nose
+from kfanim.widgets._scene_frame import SAMPLES
+from kfanim.widgets.angles import angles_explorer, fixed_euler_explorer
+from kfanim.widgets.gimbal import euler_interpolation_explorer, gimbal_explorer
+from kfanim.widgets.matrix_lerp import matrix_lerp_explorer
+from kfanim.widgets.rigid import rigid_transform_explorer
+from kfanim.widgets.slerp import (
+    ORIENTATION_METHODS,
+    interpolation_comparison_explorer,
+    orientation_path,
+)
 
 MESH = kf.default_mesh()
 SMALL = (160, 120)
@@ -60,7 +70,7 @@ def check_extremes(explorer):
 # -- 05 ---------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def rigid():
-    return ow.rigid_transform_explorer(size=SMALL)
+    return rigid_transform_explorer(size=SMALL)
 
 
 def test_rigid_transform_moves_the_mesh_by_r_x_plus_t(rigid):
@@ -100,7 +110,7 @@ def test_rigid_explorer_extremes_and_bundle(rigid):
 # -- 06 ---------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def lerp():
-    return ow.matrix_lerp_explorer(size=(3 * SMALL[0], SMALL[1]))
+    return matrix_lerp_explorer(size=(3 * SMALL[0], SMALL[1]))
 
 
 PERMUTATION = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
@@ -121,7 +131,7 @@ def test_lerped_matrix_shrinks_and_shears_the_mesh(lerp):
 
 def test_lerp_plot_shows_determinant_lengths_and_angles_with_a_cursor(lerp):
     set_controls(lerp, keys=list(lerp.presets)[1], u=0.25)
-    u = np.linspace(0.0, 1.0, ow.SAMPLES)
+    u = np.linspace(0.0, 1.0, SAMPLES)
     R2 = Rotation.from_euler("y", 90.0, degrees=True).as_matrix()
     lerped = (1.0 - u)[:, None, None] * np.eye(3) + u[:, None, None] * R2
     assert np.allclose(lerp.lines["det"].get_ydata(), np.linalg.det(lerped))
@@ -150,17 +160,17 @@ def test_a_singular_lerp_shows_a_message_and_never_raises(lerp):
 
 def test_your_own_keys_come_first_and_must_be_rotations():
     R2 = Rotation.from_euler("z", 60, degrees=True).as_matrix()
-    explorer = ow.matrix_lerp_explorer(np.eye(3), R2, u=1.0, size=(3 * 80, 60))
+    explorer = matrix_lerp_explorer(np.eye(3), R2, u=1.0, size=(3 * 80, 60))
     assert explorer.controls["keys"].value == "your keys"
     expect_pose(explorer, "lerp", R2)
     with pytest.raises(ValueError, match="R must be a rotation"):
-        ow.matrix_lerp_explorer(np.eye(3), 2 * np.eye(3), size=(3 * 80, 60))
+        matrix_lerp_explorer(np.eye(3), 2 * np.eye(3), size=(3 * 80, 60))
 
 
 # -- 07 ---------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def angles():
-    return ow.angles_explorer(size=SMALL)
+    return angles_explorer(size=SMALL)
 
 
 def test_the_lessons_example_step_by_step(angles):
@@ -197,7 +207,7 @@ def test_euler_steps_turn_about_the_moved_axes(angles):
 
 def test_a_repeated_axis_order_is_refused_with_the_reason():
     with pytest.raises(ValueError, match=r"order 'xxy' turns about the x axis twice in a row"):
-        ow.angles_explorer(order="xxy", size=SMALL)
+        angles_explorer(order="xxy", size=SMALL)
 
 
 def test_angles_explorer_extremes_and_bundle(angles):
@@ -207,7 +217,7 @@ def test_angles_explorer_extremes_and_bundle(angles):
 
 
 def test_fixed_xyz_equals_euler_zyx_on_the_mesh():
-    explorer = ow.fixed_euler_explorer(size=WIDE)
+    explorer = fixed_euler_explorer(size=WIDE)
     for order in ("xyz", "zxz", "yzx"):
         set_controls(explorer, order=order, angle0=10.0, angle1=45.0, angle2=90.0)
         expected = Rotation.from_euler(order, [10.0, 45.0, 90.0], degrees=True).as_matrix()
@@ -221,7 +231,7 @@ def test_fixed_xyz_equals_euler_zyx_on_the_mesh():
 # -- 08 ---------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def gimbal():
-    return ow.gimbal_explorer(size=SMALL)
+    return gimbal_explorer(size=SMALL)
 
 
 def test_gimbal_mesh_follows_yaw_pitch_roll(gimbal):
@@ -263,7 +273,7 @@ def test_gimbal_extremes_never_raise_and_bundle(gimbal):
 
 @pytest.fixture(scope="module")
 def euler_lerp():
-    return ow.euler_interpolation_explorer(size=WIDE)
+    return euler_interpolation_explorer(size=WIDE)
 
 
 def scipy_paths(start, end, u, order="yxz"):
@@ -294,15 +304,15 @@ def test_the_flip_turns_the_long_way_round(euler_lerp):
     assert turned > 150.0  # about 196 degrees of tumbling between keys 10 degrees apart
     nose_path = np.asarray(euler_lerp.paths["slerp"].points)
     start, end = euler_lerp.presets[list(euler_lerp.presets)[0]]
-    _, slerped = scipy_paths(start, end, np.linspace(0, 1, ow.SAMPLES))
-    assert np.allclose(nose_path, slerped @ ow._nose(MESH), atol=1e-6)
+    _, slerped = scipy_paths(start, end, np.linspace(0, 1, SAMPLES))
+    assert np.allclose(nose_path, slerped @ _nose(MESH), atol=1e-6)
     check_bundle(euler_lerp)
 
 
 # -- 09 ---------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def compare():
-    return ow.interpolation_comparison_explorer(size=(4 * 80, 80))
+    return interpolation_comparison_explorer(size=(4 * 80, 80))
 
 
 def test_four_interpolations_of_the_same_keys(compare):
@@ -344,10 +354,10 @@ def test_comparison_presets_extremes_and_bundle(compare):
 def test_orientation_path_is_the_keyframes_track():
     start, end = np.radians([10.0, 20.0, 30.0]), np.radians([-50.0, 60.0, 10.0])
     u = np.linspace(0.0, 1.0, 7)
-    for method in ow.ORIENTATION_METHODS.values():
+    for method in ORIENTATION_METHODS.values():
         track = kf.Track("o", [0.0, 1.0], [start, end], interpolation=method, kind="orientation",
                          options={"order": "yxz", "convention": "euler"})  # fmt: skip
-        assert np.allclose(ow.orientation_path(start, end, u, method), track.matrices(u))
+        assert np.allclose(orientation_path(start, end, u, method), track.matrices(u))
 
 
 def test_callbacks_never_raise_into_the_notebook(gimbal, monkeypatch):
@@ -365,7 +375,7 @@ def test_a_slider_moved_from_another_thread_updates_in_the_scenes_thread():
     import threading
 
     async def main():
-        explorer = ow.gimbal_explorer(size=SMALL)
+        explorer = gimbal_explorer(size=SMALL)
         updates = explorer.updates
         mover = threading.Thread(target=setattr, args=(explorer.controls["angle1"], "value", 60.0))
         mover.start()

@@ -8,19 +8,48 @@ explorers, pyvista on first use).
 from __future__ import annotations
 
 from ._base import EditRefused, Explorer, guarded, transaction
+from ._scene_frame import SceneExplorer
+from .angles import *  # noqa: F403
+from .angles import __all__ as _angles_all
 from .application import *  # noqa: F403
 from .application import __all__ as _application_all
-from .curves import *  # noqa: F403
-from .curves import __all__ as _curves_all
-from .orientation import *  # noqa: F403
-from .orientation import __all__ as _orientation_all
+from .avars import *  # noqa: F403
+from .avars import __all__ as _avars_all
+from .catmull_rom import *  # noqa: F403
+from .catmull_rom import __all__ as _catmull_rom_all
+from .gimbal import *  # noqa: F403
+from .gimbal import __all__ as _gimbal_all
+from .global_curves import *  # noqa: F403
+from .global_curves import __all__ as _global_curves_all
+from .hermite import *  # noqa: F403
+from .hermite import __all__ as _hermite_all
+from .linear import *  # noqa: F403
+from .linear import __all__ as _linear_all
+from .local_global import *  # noqa: F403
+from .local_global import __all__ as _local_global_all
+from .matrix_lerp import *  # noqa: F403
+from .matrix_lerp import __all__ as _matrix_lerp_all
+from .rigid import *  # noqa: F403
+from .rigid import __all__ as _rigid_all
+from .slerp import *  # noqa: F403
+from .slerp import __all__ as _slerp_all
 
 __all__ = [
     "EditRefused",
     "Explorer",
     "guarded",
     "transaction",
-    *_curves_all,
-    *_orientation_all,
+    *_avars_all,
+    *_linear_all,
+    *_hermite_all,
+    *_catmull_rom_all,
+    *_global_curves_all,
+    *_local_global_all,
+    "SceneExplorer",  # the orientation explorers, lessons 05-09
+    *_rigid_all,
+    *_matrix_lerp_all,
+    *_angles_all,
+    *_gimbal_all,
+    *_slerp_all,
     *_application_all,
 ]

@@ -1,0 +1,197 @@
+"""The frame every curve explorer shares: one figure, its Blitter, named controls and
+artists, controls set quietly from code, captions drawn only into the static picture; and the
+small helpers the explorers of lessons 01-04 draw with.
+
+The figure is built once (``kfanim.plot.new_figure``); ``update()`` sets artist data in place
+and blits (``kfanim.plot.Blitter``); only a change of axis limits costs a full redraw.
+"""
+
+from __future__ import annotations
+
+import functools
+from contextlib import contextmanager
+
+import ipywidgets as widgets
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .. import plot
+from ..plot import COLORS
+from ._base import Explorer, guarded
+
+DPI = 80  # small canvases: fast blits, room for the controls
+SAMPLES = 360  # samples per drawn curve
+
+
+# -- small helpers ------------------------------------------------------------------------
+
+
+def num(x: float, digits: int = 3) -> str:
+    """A number for display: rounded, never '-0.000'."""
+    return f"{round(float(x), digits) + 0.0:.{digits}f}"
+
+
+def one_dimensional(name: str, curve) -> None:
+    if np.ndim(curve.values) != 1:
+        raise ValueError(
+            f"{name} must hold one number per key (shape (n,)) for this explorer; "
+            f"got shape {np.shape(curve.values)}"
+        )
+
+
+def planar(name: str, points: ArrayLike) -> np.ndarray:
+    array = np.asarray(points, dtype=float)
+    if array.ndim != 2 or array.shape[1] != 2:
+        raise ValueError(f"{name} must have shape (n, 2) (points in the plane); got {array.shape}")
+    return array
+
+
+def span_range(low: float, high: float, room: float = 0.5):
+    """Slider bounds around [low, high] with ``room`` of its span on both sides."""
+    span = max(high - low, 1.0)
+    low, high = low - room * span, high + room * span
+    step = 10.0 ** np.floor(np.log10(span / 100.0))
+    return float(np.floor(low / step) * step), float(np.ceil(high / step) * step), float(step)
+
+
+def callback(method):
+    """A control's callback: ``@guarded``, and skipped while controls are set from code."""
+
+    @functools.wraps(method)
+    def skip_when_quiet(self, change):
+        if self._quiet:
+            return None
+        return method(self, change)
+
+    return guarded(skip_when_quiet)
+
+
+def empty_line(ax, *fmt, **style):
+    """A line artist without data yet (``update()`` sets it)."""
+    return ax.plot([], [], *fmt, **style)[0]
+
+
+def key_dots(ax, markersize: float = 7, zorder: float = 6):
+    """The keys as red dots."""
+    return empty_line(ax, "o", color=COLORS["key"], markersize=markersize, zorder=zorder)
+
+
+def ring(ax, markersize: float = 12):
+    """A black ring around the chosen key."""
+    style = {"markerfacecolor": "none", "markeredgecolor": "black", "zorder": 6}
+    return empty_line(ax, "o", markersize=markersize, **style)
+
+
+# -- the common frame ---------------------------------------------------------------------
+
+
+class FigureExplorer(Explorer):
+    """One figure, its Blitter, named controls and artists, and a way to set controls quietly."""
+
+    figsize: tuple[float, float] = (7.5, 5.0)
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.controls: dict[str, widgets.Widget] = {}
+        self.artists: dict[str, object] = {}
+        self._quiet_depth = 0
+        with plot.lesson_style():
+            self.figure = plot.new_figure(self.figsize, dpi=DPI)
+        self.blitter: plot.Blitter | None = None
+
+    @contextmanager
+    def _quietly(self):
+        """Change controls from code without running their callbacks."""
+        self._quiet_depth += 1
+        try:
+            yield
+        finally:
+            self._quiet_depth -= 1
+
+    @property
+    def _quiet(self) -> bool:
+        return self._quiet_depth > 0
+
+    def _control(self, name: str, widget: widgets.Widget, handler) -> widgets.Widget:
+        self.controls[name] = widget
+        widget.observe(handler, names="value")
+        return widget
+
+    def _show_on(self, name: str, value) -> None:
+        """Show ``value`` on a control (widening a slider when needed), without its callback."""
+        widget = self.controls[name]
+        with self._quietly():
+            if isinstance(widget, widgets.FloatSlider | widgets.IntSlider):
+                if value < widget.min:
+                    widget.min = value
+                if value > widget.max:
+                    widget.max = value
+            widget.value = value
+
+    def _finish(self, moving, rows) -> None:
+        """Create the Blitter and the view, then draw the first state (a full draw)."""
+        self.blitter = plot.Blitter(self.figure, moving)
+        self.view = widgets.VBox([*rows, self.figure.canvas, self.status])
+        self.update(full=True)
+
+    def redraw(self) -> None:
+        """Draw the whole state again (after a rolled-back edit)."""
+        self.update(full=True)
+
+    def _draw(self, full: bool) -> None:
+        if full:
+            self.blitter.full_redraw()
+        else:
+            self.blitter.update()
+
+    def _good_state(self) -> None:
+        """A change went through: an old error message no longer applies."""
+        if self.last_error is not None:
+            self.clear_message()
+
+    # -- captions: text drawn only into the static picture -------------------------------------
+    # Text is the slowest thing to blit (~1.5 ms a line), so the live readouts are HTML widgets
+    # next to the canvas; the static picture (GitHub, nbviewer) gets them drawn into the axes.
+    def _caption_text(self, ax, x: float = 0.01, y: float = 0.97, **style):
+        """An invisible text box in ``ax`` that only ``snapshot_png`` shows."""
+        style = {"va": "top", "fontsize": 7.5, **style}
+        text = ax.text(
+            x,
+            y,
+            "",
+            transform=ax.transAxes,
+            zorder=10,
+            bbox={"facecolor": "white", "alpha": 0.85, "edgecolor": "none"},
+            **style,
+        )
+        text.set_visible(False)
+        return text
+
+    def captions(self) -> list:
+        """``(text artist, string)`` pairs describing the current state (for the picture)."""
+        return []
+
+    def _repr_mimebundle_(self, include=None, exclude=None):
+        bundle = super()._repr_mimebundle_(include=include, exclude=exclude)
+        # The same picture as the canvas' saved state: a front-end that restores the widgets
+        # without a kernel (nbviewer, JupyterLab before running) then shows it in the canvas.
+        canvas = self.figure.canvas
+        if hasattr(canvas, "syncing_data_url"):
+            canvas.syncing_data_url = True
+            canvas._data_url = "data:image/png;base64," + bundle["image/png"]
+            canvas.syncing_data_url = False
+        return bundle
+
+    def snapshot_png(self) -> bytes:
+        shown = self.captions()
+        for text, value in shown:
+            text.set_text(value)
+            text.set_visible(True)
+        try:
+            return super().snapshot_png()
+        finally:
+            for text, _ in shown:
+                text.set_visible(False)
+
+    def update(self, full: bool = False) -> None:  # pragma: no cover - every explorer has one
+        raise NotImplementedError

@@ -1,0 +1,253 @@
+"""Lesson 03, Catmull-Rom and Kochanek-Bartels: tangents by finite differences, uniform or
+non-uniform key times, tension, continuity and bias.
+"""
+
+from __future__ import annotations
+
+import html
+
+import ipywidgets as widgets
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .. import curves, plot
+from ..plot import COLORS
+from ._base import guarded
+from ._drag import MouseDrag
+from ._figure import SAMPLES, callback, empty_line, key_dots, one_dimensional, ring
+from ._keys import KeyedExplorer, derivative_panels
+from ._layout import Grid, Panel, arrange, dropdown, float_slider, place
+
+__all__ = ["CatmullRomExplorer", "catmull_rom_explorer"]
+
+
+class CatmullRomExplorer(KeyedExplorer):
+    """Catmull-Rom tangents by finite differences, uniform or not, and Kochanek-Bartels.
+
+    Arrows: the outgoing tangent after each key and the incoming one before it (equal, so one
+    straight line, unless continuity != 0); dashed: the chord ``P_{i-1} P_{i+1}`` whose slope
+    the Catmull-Rom tangent copies. A slider (or the mouse) moves one key's time; sliders set
+    tension, continuity and bias for all keys. Below: velocity (continuous: C1) and
+    acceleration (jumps at the keys: not C2).
+    """
+
+    figsize = (7.4, 5.0)
+    _key_fields = (("time", "times"),)
+
+    def __init__(self, times, values, key: int = 2):
+        super().__init__()
+        curve = curves.CatmullRom(times, values)
+        one_dimensional("values", curve)
+        self.times = np.array(curve.times)
+        self.values = np.array(curve.values)
+        n = self.times.size
+        if n < 3:
+            raise ValueError(f"times needs at least 3 keys for this explorer; got {n}")
+        if not 1 <= int(key) <= n - 2:
+            raise ValueError(f"key must be an inner key in 1..{n - 2}; got key = {key!r}")
+        self.key = int(key)
+        self.uniform_times = np.linspace(self.times[0], self.times[-1], n)
+        self.tension = self.continuity = self.bias = 0.0
+        self.reach = 0.35 * float(np.min(np.diff(self.times)))
+        self.curve = curve
+        self.readout = widgets.HTML()
+        with plot.lesson_style():
+            moving = self._build()
+        rows = self._build_controls()
+        self._mouse = MouseDrag(self, self._handles, self._dragged, self._picked)
+        self._finish(moving, rows)
+
+    GRID = Grid(
+        3, 1, heights=(2.0, 0.9, 0.9), hspace=0.35, left=0.08, right=0.98, top=0.9, bottom=0.08
+    )
+    PANELS = {
+        "curve": Panel(0, "Catmull-Rom / Kochanek-Bartels", ylabel="P(t)", xticklabels=False),
+        **derivative_panels(1, 2),
+    }
+
+    def _build(self) -> list:
+        self.axes = place(self.figure, self.GRID, self.PANELS)
+        self._derivative_axes(self.axes["velocity"], self.axes["acceleration"])
+        ax = self.axes["curve"]
+        a = self.artists
+        n = self.times.size
+        a["uniform"] = empty_line(
+            ax,
+            color=COLORS["reference"],
+            linestyle=":",
+            linewidth=1.4,
+            label="Catmull-Rom, uniform times",
+        )
+        a["reference"] = empty_line(
+            ax,
+            color=COLORS["reference"],
+            linestyle="--",
+            linewidth=1.2,
+            label="Catmull-Rom (t = c = b = 0)",
+        )
+        a["chords"] = empty_line(
+            ax,
+            color=COLORS["tangent"],
+            linestyle="--",
+            linewidth=0.7,
+            alpha=0.7,
+            label="chord $P_{i-1}P_{i+1}$",
+        )
+        a["curve"] = empty_line(ax, color=COLORS["curve"], zorder=3, label="curve")
+        quiver = {
+            "angles": "xy",
+            "scale_units": "xy",
+            "scale": 1.0,
+            "width": 0.004,
+            "headwidth": 4.0,
+            "headlength": 5.0,
+            "zorder": 4,
+        }
+        zeros = np.zeros(n - 1)
+        a["outgoing"] = ax.quiver(zeros, zeros, zeros, zeros, color=COLORS["tangent"], **quiver)
+        a["incoming"] = ax.quiver(zeros, zeros, zeros, zeros, color="#66bb6a", **quiver)
+        a["keys"] = key_dots(ax)
+        a["selected"] = ring(ax)
+        a["label"] = self._caption_text(ax)
+        self.figure.legend(
+            handles=[a["curve"], a["chords"], a["reference"], a["uniform"]],
+            loc="upper right",
+            bbox_to_anchor=(0.985, 0.995),
+            ncols=4,
+            fontsize=6.5,
+            frameon=False,
+        )
+        for panel in (self.vel, self.acc):
+            panel.cursor.set_visible(False)
+        return [
+            a["uniform"],
+            a["reference"],
+            a["chords"],
+            a["curve"],
+            a["outgoing"],
+            a["incoming"],
+            a["keys"],
+            a["selected"],
+            *self.vel.artists,
+            *self.acc.artists,
+        ]
+
+    def _build_controls(self) -> list:
+        n = self.times.size
+        t0, t1 = float(self.times[0]), float(self.times[-1])
+        key = dropdown("key", [(f"key {i}", i) for i in range(1, n - 1)], self.key)
+        time = float_slider("its time", self.times[self.key], t0, t1, 0.01)
+        uniform = widgets.Button(description="uniform times", layout=widgets.Layout(width="130px"))
+        uniform.on_click(self._on_uniform)
+        self.controls["uniform"] = uniform
+        tension = float_slider("tension", 0.0, -1.0, 1.0, 0.05)
+        continuity = float_slider("continuity", 0.0, -1.0, 1.0, 0.05)
+        bias = float_slider("bias", 0.0, -1.0, 1.0, 0.05)
+        self._control("key", key, self._on_key)
+        self._control("time", time, self._on_time)
+        for name, slider in (("tension", tension), ("continuity", continuity), ("bias", bias)):
+            self._control(name, slider, self._on_tcb)
+        hint = widgets.HTML(
+            "<i style='color:#666'>drag the keys with the mouse (time and value)</i>"
+        )
+        return arrange([([key, uniform], time, hint), (tension, continuity, bias)], self.readout)
+
+    # -- state ------------------------------------------------------------------------------
+    _state = ("times", "values", "tension", "continuity", "bias")
+
+    def _curve_for(self, times, values, tension, continuity, bias):
+        return curves.KochanekBartels(times, values, tension, continuity, bias)
+
+    @callback
+    def _on_time(self, change) -> None:
+        self._apply(times=self._edited("times", change["new"]))
+
+    @guarded
+    def _on_uniform(self, button) -> None:
+        self._apply(times=self.uniform_times.copy())
+        self._show_key()
+
+    @callback
+    def _on_tcb(self, change) -> None:
+        self._apply(
+            **{name: float(self.controls[name].value) for name in ("tension", "continuity", "bias")}
+        )
+
+    # -- mouse ------------------------------------------------------------------------------
+    def _handles(self) -> list:
+        return [("key", self.axes["curve"], np.column_stack([self.times, self.values]))]
+
+    def _picked(self, kind: str, index: int) -> None:
+        if 1 <= index <= self.times.size - 2:
+            self.key = index
+            self._show_key()
+
+    def _dragged(self, kind: str, index: int, x: float, y: float) -> None:
+        self._move_key(index, x, y)
+        if index == self.key:
+            self._show_key()
+
+    # -- drawing ----------------------------------------------------------------------------
+    def caption(self) -> str:
+        times, values, k, curve = self.times, self.values, self.key, self.curve
+        text = (
+            f"key {k} at t = {times[k]:.2f}:  $P'_{{{k}}}$ = ({values[k + 1]:.2f} - "
+            f"{values[k - 1]:.2f}) / ({times[k + 1]:.2f} - {times[k - 1]:.2f}) = "
+            f"{float(curves.catmull_rom_tangents(times, values)[k]):.3f}"
+        )
+        if not self.tension == self.continuity == self.bias == 0.0:
+            text += (
+                f"\nKochanek-Bartels tangents: in {float(curve.incoming_tangents[k]):.3f},"
+                f" out {float(curve.outgoing_tangents[k]):.3f}"
+            )
+        return text
+
+    def captions(self) -> list:
+        return [(self.artists["label"], self.caption())]
+
+    def update(self, full: bool = False) -> None:
+        """Redraw the curve, its tangent arrows and chords, references and derivatives."""
+        curve, times, values, a = self.curve, self.times, self.values, self.artists
+        grid = np.linspace(times[0], times[-1], SAMPLES)
+        a["curve"].set_data(grid, curve(grid))
+        classic = self.tension == self.continuity == self.bias == 0.0
+        a["reference"].set_visible(not classic)
+        if not classic:
+            a["reference"].set_data(grid, curves.CatmullRom(times, values)(grid))
+        uniform = bool(np.allclose(times, self.uniform_times))
+        a["uniform"].set_visible(not uniform)
+        if not uniform:
+            a["uniform"].set_data(grid, curves.CatmullRom(self.uniform_times, values)(grid))
+        chords = np.full((3 * (times.size - 2), 2), np.nan)
+        chords[0::3] = np.column_stack([times[:-2], values[:-2]])
+        chords[1::3] = np.column_stack([times[2:], values[2:]])
+        a["chords"].set_data(chords[:, 0], chords[:, 1])
+        r = self.reach
+        outgoing, incoming = curve.outgoing_tangents, curve.incoming_tangents
+        a["outgoing"].set_offsets(np.column_stack([times[:-1], values[:-1]]))
+        a["outgoing"].set_UVC(np.full(times.size - 1, r), r * outgoing[:-1])
+        a["incoming"].set_offsets(np.column_stack([times[1:] - r, values[1:] - r * incoming[1:]]))
+        a["incoming"].set_UVC(np.full(times.size - 1, r), r * incoming[1:])
+        a["keys"].set_data(times, values)
+        a["selected"].set_data([times[self.key]], [values[self.key]])
+        text = html.escape(self.caption()).replace(chr(10), "<br>")
+        text = text.replace(f"$P&#x27;_{{{self.key}}}$", f"P&#x27;<sub>{self.key}</sub>")
+        self.readout.value = f"<div style='font-family:monospace;font-size:12px'>{text}</div>"
+        self._set_derivatives()
+        ax = self.axes["curve"]
+        ends = np.concatenate([times[:-1] + r, times[1:] - r])
+        tips = np.concatenate([values[:-1] + r * outgoing[:-1], values[1:] - r * incoming[1:]])
+        changed = plot.fit_limits(
+            ax, x=np.concatenate([grid, ends]), y=np.concatenate([a["curve"].get_ydata(), tips])
+        )
+        changed |= self.vel.fit() | self.acc.fit()
+        self._draw(full or changed)
+
+
+def catmull_rom_explorer(
+    times: ArrayLike = (0.0, 1.0, 2.0, 3.0, 4.0, 5.0),
+    values: ArrayLike = (0.0, 1.8, 0.9, 2.6, 0.6, 1.4),
+    key: int = 2,
+) -> CatmullRomExplorer:
+    """Catmull-Rom with finite-difference tangents; move a key's time; Kochanek-Bartels."""
+    return CatmullRomExplorer(times, values, key)

@@ -1,0 +1,348 @@
+"""Lesson 02, Hermite interpolation: keys and tangents by slider and by mouse, the basis
+functions H0..H3, their weighted sum and the matrix form.
+"""
+
+from __future__ import annotations
+
+import html
+
+import ipywidgets as widgets
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .. import curves, plot
+from .._validate import check_parameter
+from ..plot import BASIS_COLORS, COLORS
+from ._drag import MouseDrag
+from ._figure import SAMPLES, callback, empty_line, key_dots, num, one_dimensional, ring, span_range
+from ._keys import KeyedExplorer, derivative_panels
+from ._layout import Grid, Panel, arrange, dropdown, float_slider, int_slider, place
+
+__all__ = ["HermiteExplorer", "hermite_explorer"]
+
+
+_TERM_LABELS = ("$P_0H_0$", "$hP_0'H_1$", "$hP_1'H_2$", "$P_1H_3$", "$P(u)$")
+
+
+class HermiteExplorer(KeyedExplorer):
+    """Cubic Hermite interpolation: keys and tangents by slider and by mouse.
+
+    Top left the curve with its keys (red) and tangent handles (green, at the ends of each
+    tangent line); drag either with the mouse. Right: the basis functions H0..H3 at the chosen
+    u and the weighted sum ``P(u) = P0 H0 + h P0' H1 + h P1' H2 + P1 H3`` as a waterfall of
+    bars (h = segment length, P' = dP/dt: the slide's P'(u) is h P'). Below: velocity
+    (continuous at the keys: C1) and acceleration (jumps: not C2). The matrix form
+    ``[u^3, u^2, u, 1] @ M @ G`` is shown as numbers next to the controls.
+    """
+
+    figsize = (7.8, 5.2)
+    _key_fields = (("value", "values"), ("tangent", "tangents"))
+
+    def __init__(
+        self, times, values, tangents, segment: int = 1, u: float = 0.4, tangent_scale: float = 1.0
+    ):
+        super().__init__()
+        curve = curves.Hermite(times, values, tangents)
+        one_dimensional("values", curve)
+        self.times = np.array(curve.times)
+        self.values = np.array(curve.values)
+        self.tangents = np.array(curve.tangents)
+        n = self.times.size
+        if not 0 <= int(segment) <= n - 2:
+            raise ValueError(f"segment must be in 0..{n - 2}; got segment = {segment!r}")
+        self.segment = int(segment)
+        self.u = float(check_parameter("u", u))
+        self.scale = float(tangent_scale)
+        self.key = 0
+        self.reach = 0.3 * float(np.min(np.diff(self.times)))  # handle offset in time
+        self.curve = curves.Hermite(self.times, self.values, self.scale * self.tangents)
+        self.matrix = widgets.HTML(layout=widgets.Layout(margin="0 0 0 12px"))
+        with plot.lesson_style():
+            moving = self._build()
+        rows = self._build_controls()
+        self._mouse = MouseDrag(self, self._handles, self._dragged, self._picked)
+        self._finish(moving, rows)
+
+    # -- building ---------------------------------------------------------------------------
+    GRID = Grid(
+        3,
+        2,
+        heights=(2.0, 0.9, 0.9),
+        widths=(1.55, 1.0),
+        hspace=0.5,
+        wspace=0.28,
+        left=0.07,
+        right=0.98,
+        top=0.94,
+        bottom=0.08,
+    )
+    PANELS = {
+        "curve": Panel((0, 0), "Hermite curve (drag keys and tangent handles)", ylabel="P(t)"),
+        **derivative_panels((1, 0), (2, 0)),
+        "basis": Panel((0, 1), "basis $H_i(u)$", "u"),
+        "bars": Panel((slice(1, None), 1), "weighted sum at u"),
+    }
+
+    def _build(self) -> list:
+        self.axes = place(self.figure, self.GRID, self.PANELS)
+        self._derivative_axes(self.axes["velocity"], self.axes["acceleration"])
+        ax, a = self.axes["curve"], self.artists
+        a["span"] = plot.axes_span(ax)
+        a["curve"] = empty_line(ax, color=COLORS["curve"], zorder=3)
+        a["segment"] = empty_line(
+            ax, color=COLORS["segment"], linewidth=3.5, alpha=0.55, zorder=3.5
+        )
+        a["tangent_lines"] = empty_line(ax, color=COLORS["tangent"], linewidth=1.2, zorder=4)
+        a["handles"] = empty_line(ax, "s", color=COLORS["handle"], markersize=6, zorder=5)
+        a["keys"] = key_dots(ax)
+        a["selected"] = ring(ax)
+        a["point"] = empty_line(ax, "o", color=COLORS["segment"], markersize=7, zorder=7)
+        a["label"] = self._caption_text(ax)
+        self._build_basis()
+        return [
+            a["span"],
+            a["curve"],
+            a["segment"],
+            a["tangent_lines"],
+            a["handles"],
+            a["keys"],
+            a["selected"],
+            a["point"],
+            *self.vel.artists,
+            *self.acc.artists,
+            a["u_cursor"],
+            a["basis_dots"],
+            *a["bars"],
+        ]
+
+    def _build_basis(self) -> None:
+        """The basis functions (fixed), the u cursor, the four dots and the bars of the sum."""
+        a, basis_ax, bars = self.artists, self.axes["basis"], self.axes["bars"]
+        # the basis functions do not move; the cursor and the four dots do
+        u = np.linspace(0.0, 1.0, 201)
+        basis = curves.hermite_basis(u)
+        for k in range(4):
+            basis_ax.plot(u, basis[:, k], color=BASIS_COLORS[k], label=f"$H_{k}$")
+        basis_ax.legend(loc="center right", ncols=1, handlelength=1.2)
+        basis_ax.set_xlim(-0.03, 1.03)
+        basis_ax.set_ylim(-0.25, 1.1)
+        a["u_cursor"] = basis_ax.axvline(self.u, color=COLORS["cursor"], linewidth=1)
+        a["basis_dots"] = basis_ax.scatter(np.zeros(4), np.zeros(4), c=BASIS_COLORS, s=28, zorder=5)
+        colors = [*BASIS_COLORS, "#333333"]
+        a["bars"] = bars.bar(np.arange(5), np.zeros(5), color=colors, width=0.7)
+        a["bar_text"] = [
+            bars.text(k, 0.0, "", ha="center", va="bottom", fontsize=7, visible=False)
+            for k in range(5)
+        ]
+        bars.set_xticks(np.arange(5), _TERM_LABELS, fontsize=7.5)
+        bars.axhline(0.0, color="#444444", linewidth=0.6)
+        bars.set_xlim(-0.6, 4.6)
+
+    def _build_controls(self) -> list:
+        n = self.times.size
+        low, high, step = span_range(self.values.min(), self.values.max())
+        steep = float(np.max(np.abs(np.diff(self.values) / np.diff(self.times))))
+        limit = float(np.ceil(3.0 * max(1.0, steep, np.abs(self.tangents).max())))
+        key = dropdown("key", [(f"key {i}", i) for i in range(n)], self.key)
+        value = float_slider("value P", self.values[self.key], low, high, step)
+        tangent = float_slider("tangent P'", self.tangents[self.key], -limit, limit, 0.01)
+        scale = float_slider("tangent scale", self.scale, 0.0, 3.0, 0.05)
+        segment = int_slider("segment i", self.segment, 0, n - 2)
+        u = float_slider("u", self.u, 0.0, 1.0, 0.01)
+        self._control("key", key, self._on_key)
+        self._control("value", value, self._on_value)
+        self._control("tangent", tangent, self._on_tangent)
+        self._control("scale", scale, self._on_scale)
+        self._control("segment", segment, self._on_segment)
+        self._control("u", u, self._on_u)
+        return arrange([(key, value, tangent, scale), (segment, u), self.matrix])
+
+    # -- state changes ----------------------------------------------------------------------
+    _state = ("times", "values", "tangents", "scale")
+
+    def _curve_for(self, times, values, tangents, scale):
+        return curves.Hermite(times, values, scale * tangents)
+
+    @callback
+    def _on_value(self, change) -> None:
+        self._apply(values=self._edited("values", change["new"]))
+
+    @callback
+    def _on_tangent(self, change) -> None:
+        self._apply(tangents=self._edited("tangents", change["new"]))
+
+    @callback
+    def _on_scale(self, change) -> None:
+        self._apply(scale=float(change["new"]))
+
+    @callback
+    def _on_segment(self, change) -> None:
+        self.segment = int(change["new"])
+        self.update()
+
+    @callback
+    def _on_u(self, change) -> None:
+        self.u = float(change["new"])
+        self.update()
+
+    # -- mouse ------------------------------------------------------------------------------
+    def handle_points(self) -> np.ndarray:
+        """Tangent handles: key ± reach * (1, P'), right ones first, shape (2n, 2)."""
+        slopes = self.curve.tangents
+        right = np.column_stack([self.times + self.reach, self.values + self.reach * slopes])
+        left = np.column_stack([self.times - self.reach, self.values - self.reach * slopes])
+        return np.vstack([right, left])
+
+    def _handles(self) -> list:
+        ax = self.axes["curve"]
+        keys = np.column_stack([self.times, self.values])
+        return [("key", ax, keys), ("tangent", ax, self.handle_points())]
+
+    def _picked(self, kind: str, index: int) -> None:
+        self.key = index % self.times.size
+        self._show_key()
+
+    def _dragged(self, kind: str, index: int, x: float, y: float) -> None:
+        i = index % self.times.size
+        if kind == "key":
+            self._move_key(i, x, y)
+        else:
+            ax = self.axes["curve"]
+            dx_pixels = abs(
+                ax.transData.transform((x, y))[0]
+                - ax.transData.transform((self.times[i], self.values[i]))[0]
+            )
+            if dx_pixels < 3.0:
+                return  # too close to the key to give a slope
+            if self.scale == 0.0:
+                raise ValueError(
+                    "tangent scale is 0, so a dragged handle cannot set a tangent;"
+                    " raise the tangent-scale slider first"
+                )
+            tangents = self.tangents.copy()
+            tangents[i] = (y - self.values[i]) / (x - self.times[i]) / self.scale
+            self._apply(tangents=tangents)
+        self._show_key()
+
+    # -- drawing ----------------------------------------------------------------------------
+    def segment_geometry(self) -> np.ndarray:
+        """``[P_i, h P'_i, h P'_{i+1}, P_{i+1}]`` of the chosen segment (the order of H0..H3):
+        the core's ``Hermite.segment_geometry`` (``hermite_matrix()`` order) reordered."""
+        return self.curve.segment_geometry(self.segment)[[0, 1, 3, 2]]
+
+    def update(self, full: bool = False) -> None:
+        """Redraw curve, handles, derivatives, basis dots, bars and the matrix form."""
+        curve, times, a = self.curve, self.times, self.artists
+        i, u = self.segment, self.u
+        t = times[i] + u * (times[i + 1] - times[i])
+        grid = np.linspace(times[0], times[-1], SAMPLES)
+        a["curve"].set_data(grid, curve(grid))
+        piece = np.linspace(times[i], times[i + 1], 80)
+        a["segment"].set_data(piece, curve(piece))
+        plot.set_span(a["span"], times[i], times[i + 1])
+        a["keys"].set_data(times, self.values)
+        a["selected"].set_data([times[self.key]], [self.values[self.key]])
+        handles = self.handle_points()
+        n = times.size
+        lines = np.full((3 * n, 2), np.nan)  # left handle -> right handle, NaN between keys
+        lines[0::3], lines[1::3] = handles[n:], handles[:n]
+        a["tangent_lines"].set_data(lines[:, 0], lines[:, 1])
+        a["handles"].set_data(handles[:, 0], handles[:, 1])
+        value = float(curve(t))
+        a["point"].set_data([t], [value])
+        self._set_derivatives()
+        self.vel.set_cursor(t)
+        self.acc.set_cursor(t)
+        basis = curves.hermite_basis(u)
+        a["u_cursor"].set_xdata([u, u])
+        a["basis_dots"].set_offsets(np.column_stack([np.full(4, u), basis]))
+        self._set_bars(basis * self.segment_geometry(), value)
+        self.matrix.value = self._matrix_html(u, value)
+        ax = self.axes["curve"]
+        changed = plot.fit_limits(
+            ax,
+            x=np.concatenate([grid, handles[:, 0]]),
+            y=np.concatenate([a["curve"].get_ydata(), handles[:, 1]]),
+        )
+        changed |= self.vel.fit() | self.acc.fit()
+        # bar limits that hold for every u of this segment, so the u slider only blits
+        every_u = curves.hermite_basis(np.linspace(0.0, 1.0, 21)) * self.segment_geometry()
+        changed |= plot.fit_limits(self.axes["bars"], y=np.append(np.cumsum(every_u, axis=1), 0.0))
+        self._draw(full or changed)
+
+    def _set_bars(self, terms: np.ndarray, value: float) -> None:
+        bottoms = np.concatenate([[0.0], np.cumsum(terms)[:-1], [0.0]])
+        heights = np.append(terms, value)
+        for bar, text, bottom, height in zip(
+            self.artists["bars"], self.artists["bar_text"], bottoms, heights, strict=True
+        ):
+            bar.set_y(bottom)
+            bar.set_height(height)
+            text.set_position((bar.get_x() + bar.get_width() / 2, max(bottom, bottom + height)))
+
+    def caption(self) -> str:
+        times, i, u = self.times, self.segment, self.u
+        t = times[i] + u * (times[i + 1] - times[i])
+        return (
+            f"segment {i}: t = {t:.2f} in [{times[i]:.2f}, {times[i + 1]:.2f}], "
+            f"u = {u:.2f}, P = {float(self.curve(t)):.3f}"
+        )
+
+    def captions(self) -> list:
+        terms = curves.hermite_basis(self.u) * self.segment_geometry()
+        heights = np.append(terms, terms.sum())
+        bars = [
+            (text, num(height, 2))
+            for text, height in zip(self.artists["bar_text"], heights, strict=True)
+        ]
+        return [(self.artists["label"], self.caption()), *bars]
+
+    def _matrix_html(self, u: float, value: float) -> str:
+        """``[u^3, u^2, u, 1] @ M @ [P0, P0', P1, P1']`` with numbers (M from the core)."""
+        matrix = curves.hermite_matrix()
+        p0, d0, d1, p1 = self.segment_geometry()
+        row = np.array([u**3, u**2, u, 1.0])
+        column = np.array([p0, d0, p1, d1])
+        product = float(row @ matrix @ column)
+        cell = "style='padding:0 5px;text-align:right;line-height:1.25;border:none'"
+
+        def table(rows):
+            body = "".join(
+                "<tr>" + "".join(f"<td {cell}>{entry}</td>" for entry in r) + "</tr>" for r in rows
+            )
+            return (
+                "<table style='display:inline-table;border-collapse:collapse;border-spacing:0;"
+                "border-left:1px solid #444;border-right:1px solid #444;margin:0 3px'>"
+                f"{body}</table>"
+            )
+
+        names = ["P<sub>0</sub>", "hP'<sub>0</sub>", "P<sub>1</sub>", "hP'<sub>1</sub>"]
+        terms = curves.hermite_basis(u) * self.segment_geometry()
+        sums = " + ".join(num(term) for term in terms)
+        left = table([[num(x) for x in row]])
+        middle = table([[f"{int(x):d}" for x in r] for r in matrix])
+        right = table([[f"{name} = {num(x)}"] for name, x in zip(names, column, strict=True)])
+        return (
+            "<div style='font-family:monospace;font-size:11px'>"
+            f"<b>{html.escape(self.caption())}</b><br>"
+            f"P<sub>0</sub>H<sub>0</sub> + hP'<sub>0</sub>H<sub>1</sub> + "
+            f"hP'<sub>1</sub>H<sub>2</sub> + P<sub>1</sub>H<sub>3</sub> = {sums} = "
+            f"{num(terms.sum())}<br>"
+            "<b>matrix form</b> [u<sup>3</sup> u<sup>2</sup> u 1] &middot; M &middot; G<br>"
+            f"<div style='display:flex;align-items:center'>{left}{middle}{right}</div>"
+            f"= {num(product)} &nbsp; (curve: P(t) = {num(value)})<br>"
+            "<span style='color:#666'>h = t<sub>i+1</sub> &minus; t<sub>i</sub>; "
+            "hP' is the u-derivative</span></div>"
+        )
+
+
+def hermite_explorer(
+    times: ArrayLike = (0.0, 1.0, 2.5, 3.5),
+    values: ArrayLike = (0.0, 1.6, 0.6, 1.4),
+    tangents: ArrayLike = (1.5, 0.0, -0.5, 1.0),
+    segment: int = 1,
+    u: float = 0.4,
+    tangent_scale: float = 1.0,
+) -> HermiteExplorer:
+    """Hermite interpolation: drag keys and tangents, see the basis and the matrix form."""
+    return HermiteExplorer(times, values, tangents, segment, u, tangent_scale)

@@ -1,0 +1,41 @@
+"""The Play button and frame slider shared by notebook 10's key-press explorer and the Studio."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._base import guarded
+
+__all__ = ["FramePlayer"]
+
+
+class FramePlayer:
+    """Mixin: a Play button jslinked to a frame slider (``self.play``, ``self.frame``).
+
+    Frame k shows ``time = k / fps`` of ``self.animation``; the subclass defines ``viewer``,
+    ``_syncing`` and ``show_frame()`` (decorated ``@in_scene_thread``: a burst of slider events
+    costs one render).
+    """
+
+    @guarded
+    def _on_play(self, change) -> None:
+        if not self._syncing and self.frame.value != change["new"]:
+            self.frame.value = change["new"]
+
+    @guarded
+    def _on_frame(self, change) -> None:
+        if self._syncing:
+            return
+        self.time = min(change["new"] / self.animation.fps, self.animation.duration)
+        self.show_frame()
+
+    def _move_sliders(self, time: float) -> None:
+        """Set ``self.time`` (clamped to the animation) and the two sliders, no callbacks."""
+        self.time = float(np.clip(time, 0.0, self.animation.duration))
+        self._syncing = True
+        try:
+            frame = int(round(self.time * self.animation.fps))
+            self.frame.value = frame
+            self.play.value = frame
+        finally:
+            self._syncing = False
