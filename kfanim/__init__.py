@@ -1,8 +1,9 @@
 """kfanim: interactive lessons on key-frame animation.
 
-The core (curves, rotations, timing, keyframes, animation_format, mesh) needs numpy only. The
-views (``kfanim.plot``, ``kfanim.scene``) and the explorers (``kfanim.widgets``,
-``kfanim.studio``) load matplotlib, pyvista and ipywidgets the first time they are used.
+The core (curves, bases, rotations, quaternions, matrix_interpolation, timing, keyframes,
+animation_format, mesh) needs numpy only. The views (``kfanim.plot``, ``kfanim.figures``,
+``kfanim.scene``) and the explorers (``kfanim.widgets``, ``kfanim.studio``) load matplotlib,
+pyvista and ipywidgets the first time they are used.
 """
 
 from __future__ import annotations
@@ -11,12 +12,18 @@ import importlib
 
 from .animation_format import *  # noqa: F403
 from .animation_format import __all__ as _format_all
+from .bases import *  # noqa: F403
+from .bases import __all__ as _bases_all
 from .curves import *  # noqa: F403
 from .curves import __all__ as _curves_all
 from .keyframes import *  # noqa: F403
 from .keyframes import __all__ as _keyframes_all
+from .matrix_interpolation import *  # noqa: F403
+from .matrix_interpolation import __all__ as _matrix_interpolation_all
 from .mesh import *  # noqa: F403
 from .mesh import __all__ as _mesh_all
+from .quaternions import *  # noqa: F403
+from .quaternions import __all__ as _quaternions_all
 from .rotations import *  # noqa: F403
 from .rotations import __all__ as _rotations_all
 from .timing import *  # noqa: F403
@@ -28,7 +35,10 @@ _LAZY = ("plot", "scene", "widgets", "studio", "cli")
 
 __all__ = [
     *_curves_all,
+    *_bases_all,
     *_rotations_all,
+    *_quaternions_all,
+    *_matrix_interpolation_all,
     *_timing_all,
     *_keyframes_all,
     *_format_all,

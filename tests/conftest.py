@@ -10,29 +10,18 @@ from hypothesis import HealthCheck, settings
 matplotlib.use("Agg")
 os.environ.setdefault("KFANIM_3D_BACKEND", "image")
 
-settings.register_profile(
-    "default",
-    max_examples=60,
-    deadline=None,
-    derandomize=True,
-    suppress_health_check=[HealthCheck.too_slow],
-)
-settings.register_profile(
-    "ci",
-    max_examples=100,
-    deadline=None,
-    derandomize=True,
-    suppress_health_check=[HealthCheck.too_slow],
-)
-# Exploratory: random, many more examples (`make fuzz`, or `pytest --hypothesis-profile=fuzz`).
-# What it finds becomes an @example in the test, so the derandomized runs keep it.
-settings.register_profile(
-    "fuzz",
-    max_examples=2000,
-    deadline=None,
-    derandomize=False,
-    suppress_health_check=[HealthCheck.too_slow],
-)
+# `make test` and CI: the same examples on every clone. Exploratory (`make fuzz`, or
+# `pytest --hypothesis-profile=fuzz`): random and many more; what it finds becomes an @example in
+# its test, so the derandomized runs keep it.
+PROFILES = {"default": (60, True), "ci": (100, True), "fuzz": (2000, False)}
+for _name, (_examples, _derandomize) in PROFILES.items():
+    settings.register_profile(
+        _name,
+        max_examples=_examples,
+        deadline=None,
+        derandomize=_derandomize,
+        suppress_health_check=[HealthCheck.too_slow],
+    )
 settings.load_profile(
     os.environ.get("KFANIM_HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI") else "default")
 )

@@ -19,17 +19,23 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "kfanim"
 CORE = (
     "curves",
+    "bases",
     "rotations",
+    "quaternions",
+    "matrix_interpolation",
     "timing",
     "keyframes",
     "animation_format",
     "mesh",
+    "_mesh_limits",
+    "_ply",
     "_keyframe_checks",
     "_track_curves",
     "_validate",
+    "_rotation_checks",
 )
 PUBLIC_CORE = tuple(name for name in CORE if not name.startswith("_"))
-VIEWS = ("plot", "scene")
+VIEWS = ("plot", "figures", "scene")
 HEAVY = ("matplotlib", "pyvista", "vtk", "vtkmodules", "ipywidgets", "scipy", "IPython", "trame")
 
 

@@ -9,7 +9,6 @@ names the step; the controls show the state; and "Bundled default" always recove
 
 from __future__ import annotations
 
-import datetime
 import json
 import math
 
@@ -19,6 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from matplotlib.backend_bases import MouseEvent
 from traitlets import TraitError
+from widget_helpers import upload
 
 import kfanim as kf
 from kfanim import studio as studio_module
@@ -47,19 +47,6 @@ EXPLORERS = sorted(name for name in widgets.__all__ if name.endswith("_explorer"
 
 
 # -- helpers -----------------------------------------------------------------------------------
-def upload(widget, data: bytes, name: str) -> None:
-    """What the browser does: set the FileUpload's value (one file)."""
-    widget.value = (
-        {
-            "name": name,
-            "type": "application/octet-stream",
-            "size": len(data),
-            "content": memoryview(data),
-            "last_modified": datetime.datetime(2024, 1, 1, tzinfo=datetime.UTC),
-        },
-    )
-
-
 def default_dict() -> dict:
     return json.loads(json.dumps(kf.default_animation().to_dict()))
 

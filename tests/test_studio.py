@@ -7,7 +7,6 @@ input checks the message and that the studio's animation is the same object as b
 from __future__ import annotations
 
 import base64
-import datetime
 import json
 import re
 
@@ -15,6 +14,7 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 from matplotlib.backend_bases import MouseEvent
+from widget_helpers import upload
 
 import kfanim as kf
 from kfanim import studio as st
@@ -41,19 +41,6 @@ def short_animation(fps=8.0, duration=1.0):
     )
     orientation = kf.Track("orientation", [0.0, duration], [[0, 0, 0], [0, 1.0, 0]])
     return kf.Animation([position, orientation], fps=fps, name="short")
-
-
-def upload(widget, data: bytes, name: str) -> None:
-    """What the browser does: set the FileUpload's value (one file)."""
-    widget.value = (
-        {
-            "name": name,
-            "type": "application/octet-stream",
-            "size": len(data),
-            "content": memoryview(data),
-            "last_modified": datetime.datetime(2024, 1, 1, tzinfo=datetime.UTC),
-        },
-    )
 
 
 def image_bytes(app) -> bytes:

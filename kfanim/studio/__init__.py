@@ -14,11 +14,11 @@
 
 Every edit is a transaction (DESIGN.md). The whole state is one ``StudioState`` (animation,
 mesh, time, selection, chosen track, display options); an edit builds the new state with the
-immutable ``Track`` / ``Animation`` methods, validates it (``check_animation``: key times up
-to ``MAX_KEY_TIME`` = 86400 s (the model's limit), at most ``MAX_FRAMES`` frames, savable as
-UTF-8 JSON, finite values up to ``MAX_VALUE`` and finite poses at every frame and drawn
-sample), then swaps it in
-(``Studio._swap``, the only place the state changes). If anything fails, before or after the
+immutable ``Track`` / ``Animation`` methods (which refuse what no animation may hold),
+validates what the studio needs on top (``check_animation``: key times up to ``MAX_KEY_TIME``
+= 86400 s, the model's limit; at most ``MAX_FRAMES`` frames; finite values up to ``MAX_VALUE``
+and finite poses at every frame and drawn sample), then swaps it in (``Studio._swap``, the
+only place the state changes). If anything fails, before or after the
 swap, the previous state comes back, controls included, and the message line says which step
 was refused and why. A script's call (``studio.add_key()``) raises that refusal as an
 ``EditRefused`` (a ``KeyframeError``); a widget callback runs through ``@guarded`` and never

@@ -15,7 +15,7 @@ import numpy as np
 
 from .. import scene
 from ..keyframes import MAX_KEY_TIME as _MODEL_MAX_KEY_TIME
-from ..keyframes import Animation, KeyframeError, dumps_animation
+from ..keyframes import Animation, KeyframeError
 from ..mesh import Mesh
 from ..widgets._base import _printable, describe
 
@@ -126,9 +126,10 @@ def _sample_times(animation: Animation, *counts: int) -> np.ndarray:
 def check_animation(animation: Animation) -> None:
     """Raise ``KeyframeError`` unless the studio can show, scrub, play and save ``animation``.
 
-    It needs a track; key times up to ``MAX_KEY_TIME``; at most ``MAX_FRAMES`` frames; a
-    name and track names that can be saved as UTF-8 JSON; and, at every frame, key and drawn
-    sample, finite values of magnitude up to ``MAX_VALUE`` and a finite pose.
+    It needs a track; key times up to ``MAX_KEY_TIME``; at most ``MAX_FRAMES`` frames; and, at
+    every frame, key and drawn sample, finite values of magnitude up to ``MAX_VALUE`` and a
+    finite pose. That it can be saved as UTF-8 JSON the model already guarantees: ``Track`` and
+    ``Animation`` refuse names that UTF-8 cannot hold.
     """
     if not isinstance(animation, Animation):
         raise TypeError(f"expected an Animation; got {type(animation).__name__}")
@@ -145,22 +146,11 @@ def check_animation(animation: Animation) -> None:
             f"{animation.duration:g} s at {animation.fps:g} fps is {frames:,} frames; the studio "
             f"plays at most {MAX_FRAMES:,}"
         )
-    _check_savable(animation)
     times = _sample_times(animation, GRAPH_SAMPLES, PATH_SAMPLES)
     with np.errstate(all="ignore"):
         for track in animation.tracks.values():
             _check_finite(f"track {track.name!r}", times, lambda t, track=track: track(t))
         _check_finite("the pose", times, animation.pose)
-
-
-def _check_savable(animation: Animation) -> None:
-    try:
-        dumps_animation(animation).encode("utf-8")
-    except UnicodeError as exc:
-        raise KeyframeError(
-            f"the animation cannot be saved as UTF-8 JSON ({exc.reason}): its name or a track "
-            f"name holds {exc.object[exc.start : exc.end]!r}"
-        ) from None
 
 
 def _check_finite(what: str, times: np.ndarray, evaluate) -> None:

@@ -26,11 +26,6 @@ SAMPLES = 360  # samples per drawn curve
 # -- small helpers ------------------------------------------------------------------------
 
 
-def num(x: float, digits: int = 3) -> str:
-    """A number for display: rounded, never '-0.000'."""
-    return f"{round(float(x), digits) + 0.0:.{digits}f}"
-
-
 def one_dimensional(name: str, curve) -> None:
     if np.ndim(curve.values) != 1:
         raise ValueError(

@@ -130,7 +130,14 @@ def arrange(*rows) -> list[widgets.Widget]:
     return [_arranged(item) for item in rows]
 
 
-def float_slider(description, value, low, high, step=0.01, fmt=".2f", width="320px"):
+def num(x: float, digits: int = 3) -> str:
+    """A number for display: rounded, never '-0.000'."""
+    return f"{round(float(x), digits) + 0.0:.{digits}f}"
+
+
+def float_slider(
+    description, value, low, high, step=0.01, fmt=".2f", width="320px", label_width="100px"
+):
     """A slider of floats in the lessons' look (updates while dragged)."""
     return widgets.FloatSlider(
         value=float(value),
@@ -141,11 +148,11 @@ def float_slider(description, value, low, high, step=0.01, fmt=".2f", width="320
         readout_format=fmt,
         continuous_update=True,
         layout=widgets.Layout(width=width),
-        style={"description_width": "100px"},
+        style={"description_width": label_width},
     )
 
 
-def int_slider(description, value, low, high, width="320px"):
+def int_slider(description, value, low, high, width="320px", label_width="100px"):
     """A slider of integers in the lessons' look (updates while dragged)."""
     return widgets.IntSlider(
         value=int(value),
@@ -154,16 +161,16 @@ def int_slider(description, value, low, high, width="320px"):
         description=description,
         continuous_update=True,
         layout=widgets.Layout(width=width),
-        style={"description_width": "100px"},
+        style={"description_width": label_width},
     )
 
 
-def dropdown(description, options, value, width="220px"):
+def dropdown(description, options, value, width="220px", label_width="60px"):
     """A drop-down list in the lessons' look; ``options`` as ipywidgets takes them."""
     return widgets.Dropdown(
         options=options,
         value=value,
         description=description,
         layout=widgets.Layout(width=width),
-        style={"description_width": "60px"},
+        style={"description_width": label_width},
     )

@@ -7,57 +7,33 @@ coloured like the axes they become (x red, y green, z blue).
 
 from __future__ import annotations
 
-import ipywidgets as widgets
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import scene
+from ._layout import dropdown as _dropdown
+from ._layout import float_slider as _float_slider
+from ._layout import num
 
 AXIS_COLORS = (scene.COLORS["x"], scene.COLORS["y"], scene.COLORS["z"])
 GREEK = ("\u03b1", "\u03b2", "\u03b3")  # alpha, beta, gamma
 
 
-def num(x: float, digits: int = 3) -> str:
-    """A number for display: rounded, never '-0.000'."""
-    return f"{round(float(x), digits) + 0.0:.{digits}f}"
+#: The label column of every 3D explorer's controls (wider than the curve explorers' labels).
+LABEL_WIDTH = "90px"
 
 
 def degree_slider(description: str, radians: float, low=-180.0, high=180.0, width="300px"):
-    return widgets.FloatSlider(
-        value=float(np.clip(np.degrees(radians), low, high)),
-        min=low,
-        max=high,
-        step=1.0,
-        description=description,
-        readout_format=".0f",
-        continuous_update=True,
-        layout=widgets.Layout(width=width),
-        style={"description_width": "90px"},
-    )
+    value = np.clip(np.degrees(radians), low, high)
+    return _float_slider(description, value, low, high, 1.0, ".0f", width, LABEL_WIDTH)
 
 
 def float_slider(description: str, value: float, low: float, high: float, step=0.01, width="300px"):
-    return widgets.FloatSlider(
-        value=float(value),
-        min=low,
-        max=high,
-        step=step,
-        description=description,
-        readout_format=".2f",
-        continuous_update=True,
-        layout=widgets.Layout(width=width),
-        style={"description_width": "90px"},
-    )
+    return _float_slider(description, value, low, high, step, ".2f", width, LABEL_WIDTH)
 
 
 def dropdown(description: str, options, value, width="300px"):
-    return widgets.Dropdown(
-        options=options,
-        value=value,
-        description=description,
-        layout=widgets.Layout(width=width),
-        style={"description_width": "90px"},
-    )
+    return _dropdown(description, options, value, width, LABEL_WIDTH)
 
 
 def matrix_html(matrix: ArrayLike, colored: bool = True, digits: int = 3) -> str:

@@ -12,8 +12,8 @@ import numpy as np
 from .. import curves, plot
 from .._validate import check_choice, check_parameter
 from ..plot import COLORS
-from ._figure import SAMPLES, FigureExplorer, callback, empty_line, num
-from ._layout import Grid, Panel, arrange, dropdown, float_slider, place
+from ._figure import SAMPLES, FigureExplorer, callback, empty_line
+from ._layout import Grid, Panel, arrange, dropdown, float_slider, num, place
 
 __all__ = ["AvarsExplorer", "avars_explorer"]
 

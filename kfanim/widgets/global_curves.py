@@ -15,8 +15,8 @@ from .. import curves, plot
 from .._validate import check_choice, check_parameter
 from ..plot import COLORS, LEVEL_COLORS
 from ._drag import drag_control_points
-from ._figure import SAMPLES, FigureExplorer, callback, empty_line, num, planar
-from ._layout import Grid, Panel, arrange, float_slider, int_slider, place
+from ._figure import SAMPLES, FigureExplorer, callback, empty_line, planar
+from ._layout import Grid, Panel, arrange, float_slider, int_slider, num, place
 
 __all__ = [
     "PolynomialExplorer",

@@ -14,9 +14,9 @@ from .. import curves, plot
 from .._validate import check_parameter
 from ..plot import BASIS_COLORS, COLORS
 from ._drag import MouseDrag
-from ._figure import SAMPLES, callback, empty_line, key_dots, num, one_dimensional, ring, span_range
+from ._figure import SAMPLES, callback, empty_line, key_dots, one_dimensional, ring, span_range
 from ._keys import KeyedExplorer, derivative_panels
-from ._layout import Grid, Panel, arrange, dropdown, float_slider, int_slider, place
+from ._layout import Grid, Panel, arrange, dropdown, float_slider, int_slider, num, place
 
 __all__ = ["HermiteExplorer", "hermite_explorer"]
 

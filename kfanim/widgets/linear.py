@@ -11,8 +11,8 @@ from numpy.typing import ArrayLike
 from .. import curves, plot
 from .._validate import check_parameter
 from ..plot import COLORS
-from ._figure import SAMPLES, FigureExplorer, callback, empty_line, num, one_dimensional, planar
-from ._layout import Grid, Panel, arrange, float_slider, place
+from ._figure import SAMPLES, FigureExplorer, callback, empty_line, one_dimensional, planar
+from ._layout import Grid, Panel, arrange, float_slider, num, place
 
 __all__ = ["LinearExplorer", "linear_explorer"]
 

@@ -11,9 +11,9 @@ from numpy.typing import ArrayLike
 from .. import curves, plot
 from ..plot import COLORS
 from ._base import guarded
-from ._figure import SAMPLES, callback, empty_line, key_dots, num, one_dimensional, ring
+from ._figure import SAMPLES, callback, empty_line, key_dots, one_dimensional, ring
 from ._keys import KeyedExplorer
-from ._layout import Grid, Panel, arrange, dropdown, float_slider, place
+from ._layout import Grid, Panel, arrange, dropdown, float_slider, num, place
 
 __all__ = ["LocalGlobalExplorer", "local_global_explorer"]
 
