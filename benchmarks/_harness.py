@@ -92,3 +92,16 @@ def latency(
     times.sort()
     p95 = times[min(len(times) - 1, int(round(0.95 * (len(times) - 1))))]
     return Latency(name, statistics.median(times), p95, target_ms)
+
+
+def connect_page(widget) -> None:
+    """Act as a browser view of a ``kfanim.canvas.FrameCanvas``: it appears (and gets a full
+    frame), and every frame sent is drawn and acknowledged at once, so each picture pushed is
+    encoded and sent as in a page that keeps up. The frames are dropped."""
+
+    def send(message, buffers=None):
+        if isinstance(message, dict) and message.get("type") == "frame":
+            widget._on_frame_message(widget, {"type": "ack", "seq": message["seq"]}, [])
+
+    widget.send = send
+    widget._on_frame_message(widget, {"type": "ready"}, [])

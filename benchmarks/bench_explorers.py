@@ -1,8 +1,9 @@
 """Explorer latency: from a slider change (setting ``.value``) to a finished redraw.
 
 "Finished" means the Agg rendering is done and the frame is encoded for the browser: each
-canvas is first told that a live view exists (the message ipympl's front-end sends when it
-shows the canvas), so a blit also encodes and sends the picture as it does in JupyterLab. The
+canvas is first given a page that draws and acknowledges every frame at once
+(``_harness.connect_page``), so a blit also encodes and sends the picture as it does in
+JupyterLab. The
 slider values sweep back and forth as a student's drag does. Target: median <= 16 ms (one
 frame at 60 Hz).
 """
@@ -11,14 +12,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from benchmarks._harness import Latency, latency
+from benchmarks._harness import Latency, connect_page, latency
 
 TARGET_MS = 16.0
 
 
 def _live(explorer):
-    """Tell the canvas a browser view exists (what ipympl's front-end sends first)."""
-    explorer.figure.canvas._handle_custom_msg({"type": "initialized"}, [])
+    """Give the canvas a page that keeps up (every frame is encoded and sent)."""
+    connect_page(explorer.figure.canvas)
     explorer.update(full=True)
     return explorer
 

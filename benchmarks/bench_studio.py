@@ -5,9 +5,8 @@ mesh, renders the 3D view off-screen, encodes it for the image widget, moves bot
 and blits the timeline figure. Target: median at or below 50 ms. The parts are timed too, and
 the notebook 10 key press (transform the original vertices, update the render model, render).
 
-The figure canvas is told that a front-end is connected (ipympl's "initialized" message), as in
-a browser: without one, ipympl also re-encodes the whole figure as a PNG on every blit for the
-notebook file, work a live page never asks for.
+The figure canvas and the 3D view are given a page that draws and acknowledges every frame at
+once (``_harness.connect_page``), so every picture is encoded and sent as in a browser.
 
 The last row sends the slider change from another thread (as ipykernel 7's subshell does) and
 waits until the studio's own thread, running its event loop, has rendered the new picture.
@@ -19,15 +18,15 @@ import asyncio
 import os
 import threading
 
-from ._harness import Latency, latency
+from ._harness import Latency, connect_page, latency
 
 TARGET_MS = 50.0
 
 
-def _connected(figure) -> None:
-    canvas = figure.canvas
-    if hasattr(canvas, "_handle_message"):
-        canvas._handle_message(canvas, {"type": "initialized"}, [])
+def _connected(studio) -> None:
+    for widget in (studio.figure.canvas, studio.viewer.widget):
+        if hasattr(widget, "_on_frame_message"):
+            connect_page(widget)
 
 
 def _from_another_thread(n: int) -> Latency:
@@ -41,7 +40,7 @@ def _from_another_thread(n: int) -> Latency:
 
     studio = loop.run_until_complete(make())
     try:
-        _connected(studio.figure)
+        _connected(studio)
         last = studio.frame.max
 
         async def rendered(before: int) -> None:
@@ -77,7 +76,7 @@ def run(quick: bool = False) -> list[Latency]:
     studio = Studio()
     explorer = keypress_explorer()
     try:
-        _connected(studio.figure)
+        _connected(studio)
         last = studio.frame.max
 
         def scrub(i: int) -> None:  # a new frame each step, jumping as a dragged slider does

@@ -11,7 +11,7 @@ dependencies:
   - numpy>=1.26
   # lessons
   - matplotlib-base>=3.8,<3.12
-  - ipympl>=0.10,<0.11
+  - anywidget>=0.9,<0.12
   - ipywidgets>=8.1
   - pyvista>=0.44
   - trame

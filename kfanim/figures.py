@@ -19,7 +19,16 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
-from .plot import BASIS_COLORS, COLORS, LEVEL_COLORS, PiecewiseSamples, lesson_style, style_axes
+from .plot import (
+    BASIS_COLORS,
+    COLORS,
+    LEVEL_COLORS,
+    TEXT_PX,
+    PiecewiseSamples,
+    lesson_style,
+    style_axes,
+)
+from .plot import points as font_points
 
 __all__ = [
     "inbetween_figure",
@@ -82,7 +91,7 @@ def linear_figure(
                 (x, y),
                 textcoords="offset points",
                 xytext=(4, 4),
-                fontsize=7,
+                fontsize=font_points(TEXT_PX["text"], fig),
             )
         style_axes(ax2, "2D: a point in the plane", "x", "y")
         ax2.set_aspect("equal", adjustable="datalim")
@@ -96,7 +105,7 @@ def linear_figure(
                 (t, float(line1(t))),
                 textcoords="offset points",
                 xytext=(8, 6),
-                fontsize=7,
+                fontsize=font_points(TEXT_PX["text"], fig),
             )
             p = line2(t)
             ax2.plot(*keys[index : index + 2].T, color=COLORS["segment"], linewidth=3, alpha=0.6)
@@ -138,7 +147,7 @@ def inbetween_figure(
         style_axes(
             ax, "Key frames are given; the frames in between are interpolated", "time t (s)", label
         )
-        ax.legend(loc="best")
+        ax.legend(fontsize=font_points(TEXT_PX["legend"], fig), loc="best")
     return fig
 
 
@@ -154,7 +163,11 @@ def hermite_basis_figure() -> Figure:
         for k in range(4):
             ax.plot(u, basis[:, k], color=BASIS_COLORS[k], label=labels[k])
         style_axes(ax, "Hermite basis functions", "local parameter u", "$H_i(u)$")
-        ax.legend(loc="center left", bbox_to_anchor=(1.0, 0.5))
+        ax.legend(
+            fontsize=font_points(TEXT_PX["legend"], fig),
+            loc="center left",
+            bbox_to_anchor=(1.0, 0.5),
+        )
         ax.set_xlim(-0.02, 1.02)
     return fig
 
@@ -197,7 +210,7 @@ def tangent_length_figure(
         _mark_keys(ax, values[:, 0], values[:, 1])
         style_axes(ax, "Longer tangents pull the curve further along them", "x", "y")
         ax.set_aspect("equal", adjustable="datalim")
-        ax.legend(loc="upper right")
+        ax.legend(fontsize=font_points(TEXT_PX["legend"], fig), loc="upper right")
     return fig
 
 
@@ -248,7 +261,7 @@ def catmull_rom_figure(times: ArrayLike, values: ArrayLike) -> Figure:
         style_axes(
             ax, "Tangents by finite differences (dashed: the chord they copy)", "time t", "P(t)"
         )
-        ax.legend(loc="best")
+        ax.legend(fontsize=font_points(TEXT_PX["legend"], fig), loc="best")
     return fig
 
 
@@ -278,7 +291,7 @@ def runge_figure(counts: Sequence[int] = (5, 9, 13)) -> Figure:
             ax, "Runge: more equally spaced keys, wilder oscillation at the ends", "x", "P(x)"
         )
         ax.set_ylim(-1.0, 2.2)
-        ax.legend(loc="upper center", ncols=2)
+        ax.legend(fontsize=font_points(TEXT_PX["legend"], fig), loc="upper center", ncols=2)
     return fig
 
 
@@ -290,7 +303,7 @@ def de_casteljau_figure(points: ArrayLike, u: float = 0.4) -> Figure:
     grid = np.linspace(0.0, 1.0, 300)
     xy = curves.Bezier(points)(grid)
     with lesson_style():
-        fig = _static_figure((5.2, 3.6))
+        fig = _static_figure((6.6, 3.6))
         ax = fig.subplots()
         ax.plot(xy[:, 0], xy[:, 1], color=COLORS["curve"], label="Bezier curve")
         for k, level in enumerate(levels[:-1]):
@@ -317,7 +330,11 @@ def de_casteljau_figure(points: ArrayLike, u: float = 0.4) -> Figure:
         )
         style_axes(ax, f"de Casteljau at u = {u:g}", "x", "y")
         ax.set_aspect("equal", adjustable="datalim")
-        ax.legend(loc="best")
+        ax.legend(
+            fontsize=font_points(TEXT_PX["legend"], fig),
+            loc="upper left",
+            bbox_to_anchor=(1.02, 1.0),
+        )  # beside the construction
     return fig
 
 

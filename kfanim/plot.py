@@ -1,9 +1,9 @@
 """Matplotlib drawing for the lessons and the explorers (view layer: imports the core only).
 
-``new_figure`` makes a figure once, on an interactive ipympl canvas where ipympl is installed
-(a live widget in JupyterLab, a plain Agg canvas in effect everywhere else). ``Blitter`` redraws
-only the artists that move: the static background is cached after each full draw, and an update
-restores it, draws the moving artists and blits (a few ms instead of a full ~25 ms redraw).
+``new_figure`` makes a figure once, on a live widget canvas (``kfanim.canvas.FigureWidget``:
+frames at frame rate in JupyterLab, a plain Agg canvas in effect everywhere else). ``Blitter``
+redraws only the artists that move: the static background is cached after each full draw, and
+an update restores it, draws the moving artists and blits (a few ms, not a ~25 ms redraw).
 
 Besides these two, the module holds the small drawing helpers the explorers share (styled axes,
 key lines, limits that grow only when the data leave them, per-segment sampling). The static
@@ -14,8 +14,6 @@ number drawn comes from :mod:`kfanim.curves`; the helpers here only place it on 
 
 from __future__ import annotations
 
-import io
-import warnings
 from collections.abc import Iterable, Sequence
 from contextlib import contextmanager
 
@@ -51,6 +49,8 @@ __all__ = [
     "basis_color",
     "lesson_style",
     "style_axes",
+    "readable_text",
+    "TEXT_PX",
     "padded_limits",
     "fit_limits",
     "set_limits",
@@ -93,11 +93,18 @@ def basis_color(i: int, count: int):
     return matplotlib.colormaps["viridis"](0.9 * i / max(1, count - 1))
 
 
+#: Text sizes in pixels of the canvas, whatever its dpi: at dpi d a font of p points is
+#: p * d / 72 pixels, and 11 px is the least that a projected figure shows legibly.
+TEXT_PX = {"tick": 11.0, "label": 12.0, "title": 13.0, "legend": 11.0, "text": 11.0}
+MIN_TEXT_PX = 11.0
+
 _STYLE = {
-    "font.size": 8.0,
-    "axes.titlesize": 9.0,
-    "axes.labelsize": 8.0,
-    "legend.fontsize": 7.0,
+    "font.size": 10.0,  # points at the explorers' 80 dpi: 11.1 px (style_axes sets the rest)
+    "axes.titlesize": 11.0,
+    "axes.labelsize": 10.5,
+    "xtick.labelsize": 10.0,
+    "ytick.labelsize": 10.0,
+    "legend.fontsize": 10.0,
     "legend.framealpha": 0.85,
     "axes.spines.top": False,
     "axes.spines.right": False,
@@ -109,26 +116,47 @@ _STYLE = {
 
 @contextmanager
 def lesson_style():
-    """The lessons' matplotlib settings (small fonts for small interactive figures)."""
+    """The lessons' matplotlib settings (fonts of at least 11 px on an 80 dpi canvas)."""
     with matplotlib.rc_context(_STYLE):
         yield
+
+
+def points(px: float, figure) -> float:
+    """The font size in points that is ``px`` pixels tall on ``figure`` (p = px * 72 / dpi)."""
+    return float(px) * 72.0 / float(figure.dpi)
 
 
 def style_axes(
     ax: Axes, title: str | None = None, xlabel: str | None = None, ylabel: str | None = None
 ) -> Axes:
-    """Title, labels, a light grid and small tick labels (kept when ticks are re-created)."""
+    """Title, labels, a light grid and tick labels (kept when ticks are re-created), all at
+    the pixel sizes of ``TEXT_PX`` on the axes' figure."""
+    fig = ax.figure
     if title:
-        ax.set_title(title, fontsize=9, loc="left")
+        ax.set_title(title, fontsize=points(TEXT_PX["title"], fig), loc="left")
     if xlabel:
-        ax.set_xlabel(xlabel, fontsize=8, labelpad=1)
+        ax.set_xlabel(xlabel, fontsize=points(TEXT_PX["label"], fig), labelpad=1)
     if ylabel:
-        ax.set_ylabel(ylabel, fontsize=8, labelpad=1)
-    ax.tick_params(labelsize=7, length=2.5, pad=1.5)
+        ax.set_ylabel(ylabel, fontsize=points(TEXT_PX["label"], fig), labelpad=1)
+    ax.tick_params(labelsize=points(TEXT_PX["tick"], fig), length=2.5, pad=1.5)
     ax.grid(True, alpha=0.3, linewidth=0.6)
     for side in ("top", "right"):
         ax.spines[side].set_visible(False)
     return ax
+
+
+def readable_text(figure, min_px: float = MIN_TEXT_PX) -> None:
+    """Raise every text of ``figure`` smaller than ``min_px`` pixels to ``min_px``: titles,
+    labels, annotations, legends and the tick labels (also those matplotlib re-creates)."""
+    least = points(min_px, figure)
+    for ax in figure.axes:
+        for axis, which in ((ax.xaxis, "x"), (ax.yaxis, "y")):
+            ticks = axis.get_major_ticks() + axis.get_minor_ticks()
+            if any(t.label1.get_fontsize() < least for t in ticks[:1]):
+                ax.tick_params(axis=which, which="both", labelsize=least)
+    for text in figure.findobj(matplotlib.text.Text):
+        if text.get_fontsize() < least:
+            text.set_fontsize(least)
 
 
 # -- figures and blitting -------------------------------------------------------------------
@@ -137,108 +165,18 @@ def style_axes(
 def new_figure(figsize: tuple[float, float] = (7.0, 4.5), **kwargs) -> Figure:
     """A figure that is not registered with pyplot, so it is never shown twice or leaked.
 
-    With ipympl installed its canvas is an ipywidgets DOM widget (mouse events, live redraws);
-    the canvas still renders with Agg, so tests and ``savefig`` behave as with plain Agg.
+    In a kernel with the widget libraries its canvas is a ``kfanim.canvas.FigureWidget``: a
+    widget in the page (pointer events, live redraws at frame rate) that still renders with
+    Agg, so tests and ``savefig`` behave as with plain Agg.
     """
     fig = Figure(figsize=figsize, **kwargs)
     try:
-        from ipympl.backend_nbagg import FigureManager
-    except ImportError:  # pragma: no cover - ipympl is a lessons dependency
+        from .canvas import FigureWidget
+    except ImportError:  # pragma: no cover - anywidget is a lessons dependency
         FigureCanvasAgg(fig)
         return fig
-    canvas = _fast_canvas_class()(fig)
-    with warnings.catch_warnings():  # ipympl's Toolbar passes traitlets an argument it warns on
-        warnings.simplefilter("ignore", DeprecationWarning)
-        FigureManager(canvas, 0)
-    canvas.toolbar_visible = False
-    canvas.header_visible = False
-    canvas.footer_visible = False
-    canvas.resizable = False
-    canvas.capture_scroll = False
-    # ipympl keeps a second, full PNG of every frame for embedding until a front-end says it
-    # is there; the explorers embed their own picture (Explorer._repr_mimebundle_), so skip it
-    canvas.syncing_data_url = False
-    canvas.kfanim_frontend = False
-
-    def _on_message(widget, content, buffers):
-        if isinstance(content, dict) and content.get("type") == "initialized":
-            canvas.kfanim_frontend = True  # a live view exists: send it every frame
-
-    canvas.on_msg(_on_message)
+    FigureWidget(fig)
     return fig
-
-
-_FAST_CANVAS = None
-
-
-def _encode_png(rgba: np.ndarray) -> bytes:
-    """PNG at zlib level 1 with the run-length strategy: the frames ipympl sends are diffs,
-    mostly zeros, so this is about 1.5 times as fast as the default and as small."""
-    from PIL import Image
-
-    with io.BytesIO() as png:
-        Image.fromarray(rgba).save(png, format="png", compress_level=1, compress_type=3)
-        return png.getvalue()
-
-
-# A diff frame may cover at most this share of the figure; past it, a full frame is cheaper.
-_DIFF_LIMIT = 0.3
-
-
-def _fast_canvas_class():
-    """ipympl's Canvas, with frames that survive being dropped by the browser.
-
-    ipympl's browser side sets each new frame as the source of one image without waiting for
-    the previous one to load, so during a drag some frames are never drawn. matplotlib's diff
-    frames (the pixels that changed since the *previous* frame) then leave stale pieces of
-    curves behind. Here a diff frame holds every pixel that differs from the last *full* frame
-    at any time since it: each diff then repaints all that any dropped frame would have, and
-    the last frame of a burst, which nothing replaces, always leaves the right picture. After a
-    full frame the next one is full too, in case the first was dropped. PNGs are encoded at
-    zlib level 1 with the run-length strategy (diffs are mostly zeros): about 1.5 times as fast
-    as the default, as small.
-    """
-    global _FAST_CANVAS
-    if _FAST_CANVAS is None:
-        from ipympl.backend_nbagg import Canvas
-
-        class FastCanvas(Canvas):
-            _key_frame = None  # the last full frame (uint32 pixels)
-            _changed = None  # pixels that differed from it in any frame since
-            _fulls_due = 0
-
-            def get_diff_image(self):
-                if not self._png_is_old:
-                    return None
-                pixels = np.asarray(self.get_renderer().buffer_rgba())
-                buff = pixels.view(np.uint32).squeeze(2)
-                key = self._key_frame
-                full = (
-                    self._force_full
-                    or self._fulls_due > 0
-                    or key is None
-                    or buff.shape != key.shape
-                    or (pixels[:, :, 3] != 255).any()
-                )
-                if not full:
-                    np.logical_or(self._changed, buff != key, out=self._changed)
-                    full = self._changed.mean() > _DIFF_LIMIT
-                if full:
-                    self.set_image_mode("full")
-                    self._fulls_due = 1 if self._fulls_due == 0 else self._fulls_due - 1
-                    self._key_frame = buff.copy()
-                    self._changed = np.zeros(buff.shape, dtype=bool)
-                    output = buff
-                else:
-                    self.set_image_mode("diff")
-                    output = np.where(self._changed, buff, 0)
-                self._last_buff = buff.copy()
-                self._force_full = False
-                self._png_is_old = False
-                return _encode_png(output.view(np.uint8).reshape((*output.shape, 4)))
-
-        _FAST_CANVAS = FastCanvas
-    return _FAST_CANVAS
 
 
 def is_widget_canvas(fig: Figure) -> bool:
@@ -251,12 +189,12 @@ def is_widget_canvas(fig: Figure) -> bool:
 
 
 def has_frontend(fig: Figure) -> bool:
-    """False for an ipympl canvas that no browser view has shown yet (tests, nbconvert).
+    """False for a widget canvas that no browser view has shown yet (tests, nbconvert).
 
-    Such a canvas still renders with Agg, but encoding and sending each frame as PNG would
-    go nowhere; a view that appears later asks for a full frame anyway.
+    Such a canvas still renders with Agg, but encoding and sending frames would go nowhere; a
+    view that appears later gets a full frame anyway.
     """
-    return getattr(fig.canvas, "kfanim_frontend", True)
+    return getattr(fig.canvas, "has_view", True)
 
 
 class Blitter:
@@ -351,6 +289,20 @@ def _finite_range(data: ArrayLike) -> tuple[float, float] | None:
     return float(arr.min()), float(arr.max())
 
 
+def freeze_limits(ax: Axes, frozen: bool = True) -> None:
+    """Keep the limits of ``ax`` (and of the axes that share them) as they are while
+    ``frozen``: ``fit_limits`` and ``set_limits`` leave them alone, so the mapping from
+    pixels to data stays put under a dragging pointer (``kfanim.widgets._drag``)."""
+    ax._kfanim_frozen = bool(frozen)
+
+
+def _limits_frozen(ax: Axes, axis: str) -> bool:
+    """Whether the ``axis`` ("x" or "y") limits of ``ax`` or of an axes sharing them are
+    frozen."""
+    shared = ax.get_shared_x_axes() if axis == "x" else ax.get_shared_y_axes()
+    return any(getattr(a, "_kfanim_frozen", False) for a in shared.get_siblings(ax))
+
+
 def fit_limits(
     ax: Axes,
     x: ArrayLike | None = None,
@@ -358,20 +310,26 @@ def fit_limits(
     margin: float = 0.12,
     shrink: float = 0.2,
     headroom: float = 0.4,
+    room: float = 0.03,
 ) -> bool:
     """Change the axis limits only when the data leave them (or fill less than ``shrink``).
 
     Returns True when a limit changed: the caller then needs a full redraw; otherwise a blit
     is enough. The first call on an axes fits the data with ``margin``; later, a side the data
     cross moves out by ``margin + headroom`` of the data span, so a drag that goes on in the
-    same direction does not redraw on every mouse move, and data that shrink to less than
-    ``shrink`` of the view are fitted again.
+    same direction does not redraw on every mouse move (data within ``room`` of the view from
+    a side count as crossing it: a marker there would be cut), and data that shrink to less than
+    ``shrink`` of the view are fitted again. The limits of an axes in a drag
+    (``freeze_limits``), and of the axes sharing them, are left as they are.
     """
     first = not getattr(ax, "_kfanim_fitted", False)
     ax._kfanim_fitted = True
     changed = False
-    for data, get, set_ in ((x, ax.get_xlim, ax.set_xlim), (y, ax.get_ylim, ax.set_ylim)):
-        if data is None:
+    for axis, data, get, set_ in (
+        ("x", x, ax.get_xlim, ax.set_xlim),
+        ("y", y, ax.get_ylim, ax.set_ylim),
+    ):
+        if data is None or _limits_frozen(ax, axis):
             continue
         found = _finite_range(data)
         if found is None:
@@ -381,10 +339,11 @@ def fit_limits(
         span = lim_high - lim_low
         if first or (span > 0 and (high - low) < shrink * span):
             new_low, new_high = padded_limits(low, high, margin)
-        elif low < lim_low or high > lim_high:
+        elif low < lim_low + room * span or high > lim_high - room * span:
             pad = (margin + headroom) * max(high - low, 1e-9 * max(1.0, abs(high)))
-            new_low = low - pad if low < lim_low else lim_low
-            new_high = high + pad if high > lim_high else lim_high
+            pad = max(pad, 2.0 * room * span)
+            new_low = min(lim_low, low - pad) if low < lim_low + room * span else lim_low
+            new_high = max(lim_high, high + pad) if high > lim_high - room * span else lim_high
         else:
             continue
         if (new_low, new_high) != (lim_low, lim_high):
@@ -397,9 +356,9 @@ def set_limits(
     ax: Axes, x: ArrayLike | None = None, y: ArrayLike | None = None, margin: float = 0.12
 ) -> None:
     """Fit the limits to the data now (e.g. to everything a slider can reach); later
-    ``fit_limits`` calls only grow or shrink them from there."""
-    for data, set_ in ((x, ax.set_xlim), (y, ax.set_ylim)):
-        found = None if data is None else _finite_range(data)
+    ``fit_limits`` calls only grow or shrink them from there (frozen limits stay)."""
+    for axis, data, set_ in (("x", x, ax.set_xlim), ("y", y, ax.set_ylim)):
+        found = None if data is None or _limits_frozen(ax, axis) else _finite_range(data)
         if found is not None:
             set_(*padded_limits(*found, margin))
     ax._kfanim_fitted = True

@@ -7,9 +7,10 @@ shows it - never a new plotter per slider move.
 How the picture reaches the notebook is decided in ONE place, ``backend()``:
 
 - ``"image"`` (the default everywhere): the scene is rendered off-screen and the picture (JPEG)
-  is put into an ``ipywidgets.Image``; dragging on it turns the camera (ipyevents), the wheel
-  zooms, a double click resets. Works wherever a kernel runs (JupyterLab, Voila, nbval, a remote
-  or proxied server), with nothing but the widget comm between kernel and browser.
+  is shown by a ``kfanim.canvas.FrameCanvas`` (frames paced by the browser, pointer events
+  captured); dragging on it turns the camera, the wheel zooms, a double click resets. Works
+  wherever a kernel runs (JupyterLab, Voila, nbval, a remote or proxied server), with nothing
+  but the widget comm between kernel and browser.
 - ``"trame"`` (``KFANIM_3D_BACKEND=trame``): pyvista's trame viewer in an iframe, served by a
   trame server inside the kernel (through jupyter-server-proxy on Binder/JupyterHub). The
   browser must reach that server, which a remote kernel without the proxy does not allow, so it
@@ -160,6 +161,9 @@ def _perpendicular_frame(direction: np.ndarray) -> tuple[np.ndarray, np.ndarray]
 
 
 # -- the viewer -------------------------------------------------------------------------------
+DEGREES_PER_PIXEL = 0.5  # dragging turns the camera by this much per pixel of pointer motion
+
+
 class Viewer:
     """One off-screen pyvista plotter and the widget that shows it.
 
@@ -206,13 +210,12 @@ class Viewer:
         self.plotter.render_window.SetMultiSamples(int(multi_samples))  # before the first render
         self.renders = 0
         self._actors: dict[int, object] = {}
-        self._image: widgets.Image | None = None
+        self._image = None  # the FrameCanvas of the image backend
         self._trame_widget = None
         self._pixels = None
         self._stale = False
         self._default_cameras: dict[int, object] = {}
         self._drag: tuple[float, float] | None = None
-        self._events = []
         # OpenGL lives in the thread that made the plotter. ipykernel 7 may run widget callbacks
         # in a subshell thread (JupyterLab sends some comm messages there); rendering from it
         # gives black or garbled pictures, so such calls are handed to this thread's event loop.
@@ -223,14 +226,14 @@ class Viewer:
             self._loop = None
         self._pending: set[Callable] = set()
         if self.backend == "image":
-            self._image = widgets.Image(
-                format="jpeg",
-                width=width,
-                height=height,
-                layout=widgets.Layout(width=f"{width}px", height=f"{height}px"),
-            )
+            from .canvas import FrameCanvas
+
+            self._image = FrameCanvas(
+                width, height, mime="image/jpeg", quality=self.quality, capture_wheel=True,
+                cursor="grab", layout=widgets.Layout(width=f"{width}px", height=f"{height}px"),
+            )  # fmt: skip
             self._image.add_class("kfanim-scene")
-            self._attach_camera_mouse(self._image)
+            self._image.on_event(self._on_mouse)
 
     # -- building the scene ------------------------------------------------------------
     def subplot(self, index: int | tuple[int, int]) -> None:
@@ -327,6 +330,12 @@ class Viewer:
         if all_views and len(views) > 1:
             self.subplot(0)
 
+    def save_view(self, index: int = 0, camera=None) -> None:
+        """Make ``camera`` (default: sub-view ``index``'s camera as it is now) the one that
+        ``reset_view`` (a double click on that sub-view) puts back; a copy is kept."""
+        view = self.plotter.renderers[int(index)]
+        self._default_cameras[id(view)] = (view.camera if camera is None else camera).copy()
+
     def link_views(self) -> None:
         """One camera for every sub-view: turning one turns them all (call after ``look_at``)."""
         self.plotter.link_views()
@@ -334,7 +343,7 @@ class Viewer:
     # -- showing -----------------------------------------------------------------------
     @property
     def widget(self) -> widgets.Widget:
-        """The live view: an ``ipywidgets.Image`` (image backend) or the trame iframe widget."""
+        """The live view: a ``kfanim.canvas.FrameCanvas`` (image backend) or the trame iframe."""
         if self.backend == "image":
             if self.renders == 0:
                 self.render()
@@ -398,7 +407,7 @@ class Viewer:
             return
         self._render_window()
         if self._image is not None:
-            self._image.value = self._encode(self.pixels(), "jpeg")
+            self._image.push(self.pixels())
 
     def pixels(self) -> np.ndarray:
         """The last rendered picture as an (height, width, 3) uint8 array (top row first)."""
@@ -430,24 +439,11 @@ class Viewer:
 
     def close(self) -> None:
         """Release the render window (the viewer cannot render afterwards)."""
-        for event in self._events:
-            event.close()
+        if self._image is not None:
+            self._image.close()
         self.plotter.close()
 
     # -- turning the camera with the mouse (image backend) -----------------------------
-    def _attach_camera_mouse(self, image: widgets.Image) -> None:
-        try:
-            from ipyevents import Event
-        except ImportError:  # pragma: no cover - ipyevents is a lessons dependency
-            return
-        buttons = Event(source=image, watched_events=["mousedown", "mouseup", "mouseleave",
-                                                      "dblclick"])  # fmt: skip
-        moves = Event(source=image, watched_events=["mousemove", "wheel"], wait=30,
-                      throttle_or_debounce="throttle", prevent_default_action=True)  # fmt: skip
-        buttons.on_dom_event(self._on_mouse)
-        moves.on_dom_event(self._on_mouse)
-        self._events = [buttons, moves]
-
     def _on_mouse(self, event: dict) -> None:
         if self.defer(lambda: self._on_mouse(event), coalesce=False):
             return
@@ -457,34 +453,60 @@ class Viewer:
             self._drag = None
 
     def handle_mouse(self, event: dict) -> None:
-        """Orbit on drag, zoom on wheel, reset on double click (ipyevents DOM event dicts)."""
+        """Orbit on drag (0.5 degrees per pixel), zoom on the wheel, reset on double click.
+
+        ``event`` is a ``kfanim.canvas.FrameCanvas`` input event: ``{"type": "down" | "move" |
+        "up" | "leave" | "dblclick" | "wheel", "x", "y", "dy", "buttons"}``.
+        """
         kind = event.get("type")
-        x, y = float(event.get("relativeX", 0.0)), float(event.get("relativeY", 0.0))
+        x, y = float(event.get("x", 0.0)), float(event.get("y", 0.0))
+        if not (np.isfinite(x) and np.isfinite(y)):
+            return
         view = self._view_at(x, y)
-        if kind == "mousedown":
-            self._drag = (x, y)
-        elif kind in ("mouseup", "mouseleave"):
+        if kind == "down":
+            self._drag = (x, y, view)
+            self._set_cursor("grabbing")
+        elif kind in ("up", "leave"):
             self._drag = None
+            self._set_cursor("grab")
         elif kind == "dblclick":
-            saved = self._default_cameras.get(id(view))
-            if saved is not None:  # copy the numbers: a camera shared by linked views stays shared
-                camera = view.camera
-                camera.position, camera.focal_point = saved.position, saved.focal_point
-                camera.up, camera.view_angle = saved.up, saved.view_angle
+            self.reset_view(view)
+        elif kind == "wheel":
+            dy = float(event.get("dy", 0.0))
+            if np.isfinite(dy) and dy != 0.0:
+                view.camera.zoom(1.1 if dy < 0 else 1 / 1.1)
                 view.reset_camera_clipping_range()
                 self.render()
-        elif kind == "wheel":
-            view.camera.zoom(1.1 if float(event.get("deltaY", 0.0)) < 0 else 1 / 1.1)
-            view.reset_camera_clipping_range()
-            self.render()
-        elif kind == "mousemove" and self._drag is not None and event.get("buttons", 1):
-            dx, dy = x - self._drag[0], y - self._drag[1]
-            self._drag = (x, y)
-            view.camera.azimuth = view.camera.azimuth - 0.5 * dx
-            view.camera.Elevation(float(np.clip(0.5 * dy, -30.0, 30.0)))
+        elif kind == "move" and self._drag is not None and event.get("buttons", 1):
+            x0, y0, view = self._drag  # the view pressed on turns, wherever the pointer goes
+            dx, dy = x - x0, y - y0
+            self._drag = (x, y, view)
+            if dx == 0.0 and dy == 0.0:
+                return
+            # About the view-up as drawn (orthogonal to the view direction), from the first
+            # step on: a turn does not depend on how the moves were split into events.
+            view.camera.OrthogonalizeViewUp()
+            view.camera.azimuth = view.camera.azimuth - DEGREES_PER_PIXEL * dx
+            view.camera.Elevation(float(np.clip(DEGREES_PER_PIXEL * dy, -30.0, 30.0)))
             view.camera.OrthogonalizeViewUp()
             view.reset_camera_clipping_range()
             self.render()
+
+    def _set_cursor(self, cursor: str) -> None:
+        if self._image is not None:
+            self._image.cursor = cursor
+
+    def reset_view(self, view=None) -> None:
+        """Put the camera of ``view`` (default: the first) back where ``look_at`` set it."""
+        view = self.plotter.renderers[0] if view is None else view
+        saved = self._default_cameras.get(id(view))
+        if saved is None:
+            return
+        camera = view.camera  # copy the numbers: a camera shared by linked views stays shared
+        camera.position, camera.focal_point = saved.position, saved.focal_point
+        camera.up, camera.view_angle = saved.up, saved.view_angle
+        view.reset_camera_clipping_range()
+        self.render()
 
     def _view_at(self, x: float, y: float):
         rows, columns = self.shape

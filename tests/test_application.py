@@ -344,10 +344,10 @@ def test_a_wrong_function_is_replaced_by_the_worked_solution_meanwhile():
 
 
 def test_play_and_scrub_update_the_view(explorer):
-    before = bytes(explorer.viewer.widget.value)
+    before = explorer.viewer.pixels().tobytes()
     explorer.play.value = 30
     assert explorer.frame.value == 30 and explorer.time == pytest.approx(1.0)
-    assert bytes(explorer.viewer.widget.value) != before
+    assert explorer.viewer.pixels().tobytes() != before
     explorer.frame.value = 60
     pose = explorer.animation.pose(2.0)
     expected = kf.default_mesh().vertices @ pose[:3, :3].T + pose[:3, 3]
@@ -363,3 +363,92 @@ def test_the_explorer_takes_the_students_mesh_structure():
         assert "on 4 vertices" in repr(ex)
     finally:
         ex.viewer.close()
+
+
+# -- the key-press explorer's two views: double click resets each; a readable overview ----------
+def _mouse(ex, kind, x, y, **extra):
+    ex.viewer.handle_mouse({"type": kind, "x": float(x), "y": float(y), "buttons": 1, **extra})
+
+
+def _camera(view):
+    camera = view.camera
+    return (np.array(camera.position), np.array(camera.focal_point), camera.view_angle)
+
+
+def test_a_double_click_puts_each_view_of_the_keypress_explorer_back(explorer):
+    width, height = explorer.viewer.size
+    for index, x in ((0, width * 0.25), (1, width * 0.75)):
+        view = explorer.viewer.plotter.renderers[index]
+        home = _camera(view)
+        for _ in range(3):
+            _mouse(explorer, "wheel", x, height / 2, dy=-100.0)  # zoom in
+        _mouse(explorer, "down", x, height / 2)
+        _mouse(explorer, "move", x + 60, height / 2)  # 30 degrees
+        _mouse(explorer, "up", x + 60, height / 2)
+        zoomed = _camera(view)
+        assert zoomed[2] < home[2] - 5.0  # the view angle narrowed
+        assert np.linalg.norm(zoomed[0] - home[0]) > 0.1  # the camera turned
+        _mouse(explorer, "dblclick", x, height / 2)
+        back = _camera(view)
+        np.testing.assert_allclose(back[0], home[0], atol=1e-9)
+        np.testing.assert_allclose(back[1], home[1], atol=1e-9)
+        assert back[2] == pytest.approx(home[2])
+
+
+def test_the_closeup_follows_the_object_keeps_its_zoom_and_resets_at_the_new_place(explorer):
+    from kfanim.render import VIEW_DIRECTION
+
+    width, height = explorer.viewer.size
+    view = explorer.viewer.plotter.renderers[1]
+    _mouse(explorer, "wheel", width * 0.75, height / 2, dy=-100.0)
+    angle = view.camera.view_angle
+    offset = np.array(view.camera.position) - np.array(view.camera.focal_point)
+    explorer.on_key({"type": "keydown", "key": "ArrowRight"})
+    _, t = explorer.matrix()
+    np.testing.assert_allclose(view.camera.focal_point, t, atol=1e-9)  # on the object
+    np.testing.assert_allclose(np.array(view.camera.position) - t, offset, atol=1e-9)
+    assert view.camera.view_angle == pytest.approx(angle)  # the zoom stays
+    _mouse(explorer, "dblclick", width * 0.75, height / 2)
+    direction = np.array(VIEW_DIRECTION) / np.linalg.norm(VIEW_DIRECTION)
+    np.testing.assert_allclose(view.camera.focal_point, t, atol=1e-9)
+    expected = t + 4.6 * explorer.original.radius * direction  # render.follow_camera's offset
+    np.testing.assert_allclose(view.camera.position, expected, atol=1e-9)
+    assert view.camera.view_angle == pytest.approx(30.0)
+
+
+def test_the_whole_flight_shows_a_readable_airplane_and_the_whole_path(explorer):
+    """The overview's airplane is drawn OVERVIEW_SCALE times its size about its position, and
+    the camera sees all of it at every time, with little empty border."""
+    scale = explorer.OVERVIEW_SCALE
+    assert scale >= 2.0
+    R, t = explorer.matrix()
+    true = kf.default_mesh().vertices @ R.T + t
+    np.testing.assert_allclose(explorer.overview_model.points, t + scale * (true - t), atol=1e-9)
+    np.testing.assert_allclose(points_of(explorer), true, atol=1e-12)  # the render model itself
+    renderer = explorer.viewer.plotter.renderers[0]
+    times = np.linspace(0.0, explorer.animation.duration, 40)
+    poses = np.asarray(explorer.animation.pose(times))
+    drawn = kf.default_mesh().vertices * scale
+    points = np.einsum("fij,vj->fvi", poses[:, :3, :3], drawn) + poses[:, None, :3, 3]
+    screen = []
+    for point in points.reshape(-1, 3)[::7]:
+        renderer.SetWorldPoint(*point, 1.0)
+        renderer.WorldToDisplay()
+        screen.append(renderer.GetDisplayPoint()[:2])
+    screen = np.array(screen)
+    width, height = explorer.viewer.size
+    x0, y0, x1, y1 = 0.0, 0.0, width / 2, height  # the left half is the whole-flight view
+    assert screen[:, 0].min() >= x0 and screen[:, 0].max() <= x1
+    assert screen[:, 1].min() >= y0 and screen[:, 1].max() <= y1
+    span = max((screen[:, 0].max() - screen[:, 0].min()) / (x1 - x0),
+               (screen[:, 1].max() - screen[:, 1].min()) / (y1 - y0))  # fmt: skip
+    assert span > 0.85  # framed tightly
+    # How big the airplane looks there: its projected length in pixels
+    start = np.einsum("ij,vj->vi", poses[0, :3, :3], drawn) + poses[0, :3, 3]
+    pixels = []
+    for point in start:
+        renderer.SetWorldPoint(*point, 1.0)
+        renderer.WorldToDisplay()
+        pixels.append(renderer.GetDisplayPoint()[:2])
+    pixels = np.array(pixels)
+    assert np.ptp(pixels[:, 0]) > 40  # at true size it was about 20 pixels across

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 import textwrap
 from dataclasses import dataclass
@@ -198,3 +199,42 @@ def test_the_loader_benchmark_rows_and_its_adversarial_files():
             loads_mesh(data, f"x{suffixes[name[:3]]}")
     mesh = bl.grid_mesh(4)
     assert (mesh.n_vertices, mesh.n_faces) == (16, 18)
+
+
+def test_the_browser_benchmark_rows_and_targets():
+    """Not the speed (that needs a browser): the module is discovered, its percentiles, its
+    merging of draws into pictures and its targets are right, and it covers every lesson's
+    explorers."""
+    from benchmarks import bench_browser as bb
+
+    assert "bench_browser" in runner.discover()
+    # Nearest rank: p90 of 1..20 is 18, of 1..10 is 9; the median is the usual one.
+    assert bb.percentile(range(20, 0, -1), 0.9) == 18
+    assert bb.percentile(range(1, 11), 0.9) == 9
+    assert math.isnan(bb.percentile([], 0.9))
+    fast = bb.StepLatency("02 hermite", [float(t) for t in range(30, 50)])  # median 39.5, p90 47
+    assert (fast.median_ms, fast.p90_ms) == (39.5, 47.0) and fast.met
+    slow_tail = bb.StepLatency("08 gimbal", [40.0] * 17 + [120.0] * 3)  # median 40, p90 120
+    assert slow_tail.median_ms == 40.0 and not slow_tail.met
+    assert not bb.StepLatency("05 rigid", [60.0] * 20).met
+    assert not bb.StepLatency("06 matrix-lerp", []).met  # no step measured is not a target met
+    assert fast.cells()[2:5] == ["20", "40", "47"]
+    # Two draws 1 ms apart are one picture; the lag runs from the release to the last one.
+    assert bb.pictures([10.0, 11.0, 30.0, 29.5]) == [10.0, 29.5]
+    drag = bb.drag_rate(
+        "x", [5.0, 110.0, 110.5, 400.0, 1000.0, 1080.0], 100.0, 1100.0, 2.0, 60, "c"
+    )
+    assert (drag.frames, drag.seconds, drag.lag_ms) == (4, 1.0, 0.0) and drag.fps == 4.0
+    assert drag.met and not bb.drag_rate("y", [900.0, 1250.0], 0.0, 1000.0, 30.0, 60, "c").met
+    assert bb.drag_rate("y", [900.0, 1250.0], 0.0, 1000.0, 30.0, 60, "c").lag_ms == 250.0
+    lines = runner.format_table([fast, drag]).splitlines()
+    assert any(line.startswith("browser: slider step") for line in lines)
+    assert next(line for line in lines if line.startswith("x ")).split("|")[-1].strip() == "yes"
+    # Every lesson with an explorer is measured, each explorer class exists.
+    from kfanim import widgets
+
+    lessons = {case.notebook[:2] for case in bb.CASES}
+    assert lessons == {f"{n:02d}" for n in range(1, 11)}
+    for case in bb.CASES:
+        assert (REPO / "notebooks" / f"{case.notebook}.ipynb").exists(), case
+        assert isinstance(getattr(widgets, case.cls), type), case

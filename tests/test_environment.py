@@ -166,10 +166,10 @@ def test_drift_in_pyproject_is_detected(pyproject, environment):
     changed["project"]["optional-dependencies"]["test"].append("Pytest_Timeout>=2")
     lessons = changed["project"]["optional-dependencies"]["lessons"]
     lessons[lessons.index("matplotlib>=3.8,<3.12")] = "matplotlib>=3.9,<3.12"
-    lessons[lessons.index("ipympl>=0.10,<0.11")] = "ipympl>=0.10,<0.12"  # a lifted pin
+    lessons[lessons.index("anywidget>=0.9,<0.12")] = "anywidget>=0.9,<0.13"  # a lifted pin
     problems = drift(pypi_requirements(changed), conda_requirements(environment))
     assert sorted(problems) == [
-        "ipympl: versions >=0.10,<0.11 in the environment, >=0.10,<0.12 in pyproject.toml",
+        "anywidget: versions >=0.9,<0.12 in the environment, >=0.9,<0.13 in pyproject.toml",
         "matplotlib-base: versions >=3.8,<3.12 in the environment, >=3.9,<3.12 in pyproject.toml",
         "pytest-timeout is in pyproject.toml but not in the environment",
     ]

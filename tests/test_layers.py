@@ -3,7 +3,7 @@
 - ``import kfanim`` loads the core alone: no matplotlib, pyvista, vtk, ipywidgets or scipy.
 - The core modules import numpy, the standard library and other core modules, nothing else
   (checked on their source, so an import inside a function counts too).
-- The views (plot.py, scene.py) never import the widgets or the studio.
+- The views (plot.py, figures.py, scene.py, canvas.py) never import the widgets or the studio.
 """
 
 from __future__ import annotations
@@ -35,8 +35,8 @@ CORE = (
     "_rotation_checks",
 )
 PUBLIC_CORE = tuple(name for name in CORE if not name.startswith("_"))
-VIEWS = ("plot", "figures", "scene")
-HEAVY = ("matplotlib", "pyvista", "vtk", "vtkmodules", "ipywidgets", "scipy", "IPython", "trame")
+VIEWS = ("plot", "figures", "scene", "canvas")
+HEAVY = ("matplotlib", "pyvista", "vtk", "vtkmodules", "ipywidgets", "scipy", "IPython", "trame", "anywidget")
 
 
 def imported_modules(path: Path) -> list[tuple[int, str]]:

@@ -236,7 +236,7 @@ def check_studio_step(app, step, before, messages_before) -> str:
         outcome = outcome if outcome != "done" else "refused"
     elif not same_state(before, after):  # a change went through: no stale warning
         assert app.last_error is None, (step, app.last_error)
-    assert app.animation_upload.value == () and app.mesh_upload.value == ()
+    assert app.animation_upload.idle and app.mesh_upload.idle
     studio_shows_its_state(app)
     return outcome
 

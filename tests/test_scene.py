@@ -88,8 +88,17 @@ def test_viewer_renders_off_screen_into_an_image_widget(viewer):
     pixels = viewer.pixels()
     assert pixels.shape == (SIZE[1], SIZE[0], 3) and pixels.dtype == np.uint8
     assert (pixels < 200).any(), "the mesh must be visible on the white background"
-    assert isinstance(viewer.widget, ipywidgets.Image)
-    assert viewer.widget.format == "jpeg" and viewer.widget.value[:2] == b"\xff\xd8"
+    from kfanim.canvas import FrameCanvas
+
+    assert isinstance(viewer.widget, FrameCanvas) and isinstance(
+        viewer.widget, ipywidgets.DOMWidget
+    )
+    sent = []
+    viewer.widget.send = lambda message, buffers=None: sent.append((message, buffers))
+    viewer.widget._on_frame_message(viewer.widget, {"type": "ready"}, [])  # a view appears
+    ((message, buffers),) = sent
+    assert message["mime"] == "image/jpeg" and buffers[0][:2] == b"\xff\xd8"
+    assert (message["x"], message["y"], message["width"], message["height"]) == (0, 0, *SIZE)
     png = viewer.screenshot()
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
     assert np.array_equal(png_pixels(png), pixels)
@@ -133,21 +142,36 @@ def test_mouse_drag_turns_the_camera_wheel_zooms_and_double_click_resets(mesh):
     v.add_mesh(mesh)
     v.look_at()
     start = np.array(v.plotter.camera.position)
-    v.handle_mouse({"type": "mousedown", "relativeX": 50, "relativeY": 50})
-    v.handle_mouse({"type": "mousemove", "relativeX": 90, "relativeY": 60, "buttons": 1})
-    v.handle_mouse({"type": "mouseup", "relativeX": 90, "relativeY": 60})
+    v.handle_mouse({"type": "down", "x": 50, "y": 50})
+    v.handle_mouse({"type": "move", "x": 90, "y": 60, "buttons": 1})
+    v.handle_mouse({"type": "up", "x": 90, "y": 60})
     moved = np.array(v.plotter.camera.position)
     focus = np.array(v.plotter.camera.focal_point)
     assert not np.allclose(moved, start)
     assert np.linalg.norm(moved - focus) == pytest.approx(np.linalg.norm(start - focus), rel=1e-6)
-    v.handle_mouse({"type": "mousemove", "relativeX": 10, "relativeY": 10, "buttons": 1})
+    v.handle_mouse({"type": "move", "x": 10, "y": 10, "buttons": 1})
     assert np.allclose(v.plotter.camera.position, moved)  # no drag without a button press
     angle = v.plotter.camera.view_angle
-    v.handle_mouse({"type": "wheel", "deltaY": -100, "relativeX": 5, "relativeY": 5})
+    v.handle_mouse({"type": "wheel", "dy": -100, "x": 5, "y": 5})
     assert v.plotter.camera.view_angle < angle
-    v.handle_mouse({"type": "dblclick", "relativeX": 5, "relativeY": 5})
+    v.handle_mouse({"type": "dblclick", "x": 5, "y": 5})
     assert np.allclose(v.plotter.camera.position, start)
-    v._on_mouse({"type": "mousemove", "relativeX": "not a number"})  # never raises
+    v._on_mouse({"type": "move", "x": "not a number"})  # never raises
+    v.close()
+
+
+@pytest.mark.parametrize("dx", [1, 40, 300])
+def test_a_drag_turns_the_camera_half_a_degree_per_pixel_in_any_number_of_moves(mesh, dx):
+    v = scene.Viewer(size=SIZE, backend_name="image")
+    v.add_mesh(mesh)
+    v.look_at()
+    camera = v.plotter.camera
+    start = camera.azimuth
+    v.handle_mouse({"type": "down", "x": 10, "y": 50, "button": 0, "buttons": 1})
+    for step in range(1, 11):  # the pointer may leave the picture: the drag goes on
+        v.handle_mouse({"type": "move", "x": 10 + dx * step / 10, "y": 50, "buttons": 1})
+    v.handle_mouse({"type": "up", "x": 10 + dx, "y": 50, "button": 0})
+    assert camera.azimuth - start == pytest.approx(-scene.DEGREES_PER_PIXEL * dx)
     v.close()
 
 
@@ -159,8 +183,8 @@ def test_subplots_get_their_own_camera_and_mouse_turns_only_one(mesh):
         v.add_title(f"view {index}")
     v.look_at()
     left, right = (np.array(r.camera.position) for r in v.plotter.renderers)
-    v.handle_mouse({"type": "mousedown", "relativeX": 250, "relativeY": 50})
-    v.handle_mouse({"type": "mousemove", "relativeX": 290, "relativeY": 50, "buttons": 1})
+    v.handle_mouse({"type": "down", "x": 250, "y": 50})
+    v.handle_mouse({"type": "move", "x": 290, "y": 50, "buttons": 1})
     assert np.allclose(v.plotter.renderers[0].camera.position, left)
     assert not np.allclose(v.plotter.renderers[1].camera.position, right)
     v.close()
@@ -243,11 +267,11 @@ def test_linked_views_turn_together_and_reset_together(mesh):
     v.look_at()
     v.link_views()
     start = np.array(v.plotter.renderers[0].camera.position)
-    v.handle_mouse({"type": "mousedown", "relativeX": 250, "relativeY": 50})
-    v.handle_mouse({"type": "mousemove", "relativeX": 290, "relativeY": 50, "buttons": 1})
+    v.handle_mouse({"type": "down", "x": 250, "y": 50})
+    v.handle_mouse({"type": "move", "x": 290, "y": 50, "buttons": 1})
     left, right = (np.array(r.camera.position) for r in v.plotter.renderers)
     assert np.allclose(left, right) and not np.allclose(left, start)
-    v.handle_mouse({"type": "dblclick", "relativeX": 5, "relativeY": 5})
+    v.handle_mouse({"type": "dblclick", "x": 5, "y": 5})
     assert all(np.allclose(r.camera.position, start) for r in v.plotter.renderers)
     v.close()
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 import base64
 import json
 import re
+from pathlib import Path
 
 import imageio.v3 as iio
 import numpy as np
@@ -44,7 +45,8 @@ def short_animation(fps=8.0, duration=1.0):
 
 
 def image_bytes(app) -> bytes:
-    return bytes(app.viewer.widget.value)
+    """The 3D view's last picture (whatever widget shows it in the page)."""
+    return app.viewer.pixels().tobytes()
 
 
 # -- opening ---------------------------------------------------------------------------------
@@ -327,7 +329,7 @@ def test_a_bad_animation_upload_leaves_the_animation_unchanged(studio, name):
     assert studio.last_error is not None and name in studio.last_error
     assert expected in studio.last_error, studio.last_error
     assert studio.animation is before
-    assert studio.animation_upload.value == ()  # ready for the next try
+    assert studio.animation_upload.idle  # ready for the next try
     assert studio.frame.value == 30
 
 
@@ -384,7 +386,7 @@ def test_a_bad_mesh_upload_leaves_the_mesh_unchanged(studio, name, data, message
     assert "kfanim-studio-" not in studio.last_error  # no temporary path in the message
     assert studio.mesh is mesh
     np.testing.assert_array_equal(studio.body.points, points)
-    assert studio.mesh_upload.value == ()
+    assert studio.mesh_upload.idle
 
 
 def test_a_good_mesh_upload_replaces_the_render_model(studio):
@@ -402,12 +404,243 @@ def test_render_button_writes_a_gif_with_duration_times_fps_frames():
     try:
         app.RENDER_SIZE = (64, 48)
         app.render_button.click()
+        assert app.renderer.job.wait(60)
         assert app.last_error is None, app.last_error
         frames = iio.imread(app.last_render, index=None)
         assert frames.shape[:3] == (8, 48, 64)
         assert app.render_progress.value == app.render_progress.max == 8
         assert 'href="data:image/gif;base64,' in app.render_link.value
         assert not app.render_button.disabled
+    finally:
+        app.viewer.close()
+
+
+# -- uploads through the upload button (kfanim.widgets._upload.FileButton) ------------------
+def browser_refuses(button, name: str, size: int) -> None:
+    """What the button's JavaScript sends for a file over ``max_bytes``: its name and size."""
+    button._handle_custom_msg({"event": "refused", "name": name, "size": size}, [])
+
+
+def test_each_upload_button_has_the_studio_limit_for_its_files(studio):
+    assert studio.animation_upload.max_bytes == st.Studio.MAX_ANIMATION_BYTES == 1_000_000
+    assert studio.mesh_upload.max_bytes == st.Studio.MAX_MESH_BYTES == 20_000_000
+    assert studio.animation_upload.accept == ".json"
+    assert studio.mesh_upload.accept == ".obj,.ply,.stl"
+    assert studio.animation_upload.description == "Load animation"
+    assert studio.mesh_upload.description == "Load mesh"
+    # every piece fits in one websocket message of the servers (10 MiB)
+    assert studio.mesh_upload.chunk_bytes < 10 * 2**20
+
+
+def test_a_file_refused_in_the_browser_gets_the_kernels_own_message(studio):
+    limit = st.Studio.MAX_ANIMATION_BYTES
+    with pytest.raises(kf.KeyframeError) as kernel:
+        studio.load_animation_bytes(b" " * (limit + 1), "big.json")  # the kernel-side check
+    kernel_message = studio.last_error
+    assert str(kernel.value) == kernel_message
+    before = studio.animation
+    browser_refuses(studio.animation_upload, "big.json", limit + 1)
+    assert studio.last_error == kernel_message
+    assert kernel_message == (
+        "load an animation file: big.json: the file is too large: 1,000,001 bytes; "
+        "the studio takes at most 1,000,000"
+    )
+    browser_refuses(studio.animation_upload, "film.json", 50 * 2**20)
+    assert studio.last_error == (
+        "load an animation file: film.json: the file is too large: 52,428,800 bytes; "
+        "the studio takes at most 1,000,000"
+    )
+    assert studio.animation is before and studio.animation_upload.idle
+    browser_refuses(studio.mesh_upload, "scan.stl", 50 * 2**20)
+    assert studio.last_error == (
+        "load a mesh file: scan.stl: the file is too large: 52,428,800 bytes; "
+        "the studio takes at most 20,000,000"
+    )
+
+
+def test_uploads_keep_working_after_a_refusal_and_a_broken_file(studio):
+    browser_refuses(studio.animation_upload, "film.json", 50 * 2**20)
+    upload(studio.animation_upload, b'{"format": "kfanim-animation", "version": 1', "cut.json")
+    assert "cut.json" in studio.last_error
+    new = short_animation(fps=24.0, duration=2.0)
+    upload(studio.animation_upload, json.dumps(new.to_dict()).encode(), "short.json")
+    assert studio.last_error is None and studio.animation == new
+    assert "loaded short.json" in studio.status.value
+
+
+def test_a_file_arrives_in_pieces_and_is_joined_in_order(studio):
+    button = studio.animation_upload
+    button.chunk_bytes = 100
+    data = json.dumps(short_animation(duration=3.0).to_dict()).encode()
+    assert len(data) > 300  # several pieces
+    seen = []
+    button.on_upload(seen.append)
+    upload(button, data, "pieces.json")
+    assert seen[0].content == data and seen[0].size == len(data) and seen[0].refused is None
+    assert studio.animation == short_animation(duration=3.0) and button.idle
+
+
+@pytest.mark.parametrize(
+    ("messages", "expected"),
+    [
+        # a browser that ignores max_bytes: the kernel refuses on the size it is told
+        ([({"size": 2_000_000, "offset": 0}, b"{")], "the file is too large: 2,000,000 bytes"),
+        ([({"size": 10, "offset": 4}, b"{}")], "its pieces arrived out of order"),
+        ([({"size": 2, "offset": 0}, b"{}  ")], "more bytes arrived than the file holds"),
+        ([({"size": -1, "offset": 0}, b"{}")], "the browser sent no file size"),
+    ],
+)
+def test_the_kernel_checks_what_the_browser_sends(studio, messages, expected):
+    before = studio.animation
+    for fields, piece in messages:
+        content = {"event": "chunk", "id": 7, "name": "odd.json", **fields}
+        studio.animation_upload._handle_custom_msg(content, [memoryview(piece)])
+    assert studio.last_error.startswith("load an animation file: odd.json: "), studio.last_error
+    assert expected in studio.last_error
+    assert studio.animation is before and studio.animation_upload.idle
+
+
+def test_a_mesh_arrives_through_its_button(studio):
+    studio.mesh_upload.chunk_bytes = 16
+    upload(studio.mesh_upload, TETRAHEDRON_OBJ, "tetra.obj")
+    assert studio.last_error is None, studio.last_error
+    assert studio.mesh.vertices.shape == (4, 3)
+
+
+# -- rendering in the background ------------------------------------------------------------
+def gif_durations(path) -> list[int]:
+    """Each frame's delay in ms as Pillow reads the GIF (the oracle: not kfanim's writer)."""
+    from PIL import Image
+
+    with Image.open(path) as image:
+        durations = []
+        for index in range(image.n_frames):
+            image.seek(index)
+            durations.append(image.info["duration"])
+    return durations
+
+
+def run_in_loop(app, scenario):
+    """Run ``scenario(app)`` (a coroutine function) in an event loop, as the kernel runs the
+    widgets' messages: the render's progress and its end are handed to that loop."""
+    import asyncio
+
+    return asyncio.run(scenario(app))
+
+
+def test_the_studio_stays_live_while_it_renders():
+    import asyncio
+    import threading
+
+    app = st.Studio()
+    owner = threading.current_thread()
+    progress_threads = set()
+    show = app.renderer._show_progress
+
+    def spy(done, total):
+        progress_threads.add(threading.current_thread())
+        show(done, total)
+
+    app.renderer._show_progress = spy
+
+    async def scrub_while_rendering(app):
+        job = app.start_render(".gif", size=(96, 72))
+        assert app.render_button.disabled and app.cancel_button.layout.display is None
+        edits = []
+        while not job.finished.is_set():
+            frame = (app.frame.value + 7) % app.frame.max
+            app.frame.value = frame  # a widget change processed during the render
+            pose = app.animation.pose(frame / app.animation.fps)
+            np.testing.assert_allclose(app.body.points, posed(app.mesh, pose))
+            edits.append(app.render_progress.value)
+            await asyncio.sleep(0.02)
+        return job, edits
+
+    try:
+        job, edits = run_in_loop(app, scrub_while_rendering)
+        frames = 180
+        assert job.error is None and job.path == app.last_render and job.path.exists()
+        in_between = [p for p in edits if 0 < p < frames]
+        assert len(set(in_between)) >= 5, edits  # edits were shown while the progress advanced
+        assert edits == sorted(edits)
+        assert app.render_progress.value == app.render_progress.max == frames
+        assert progress_threads == {owner}  # the widgets are updated in the kernel's loop
+        assert len(gif_durations(job.path)) == frames
+        for index in (0, 90, 179):  # real pictures: white background, a dark airplane
+            gray = np.asarray(iio.imread(job.path, index=index))[..., :3].mean(axis=-1)
+            assert np.mean(gray > 230) > 0.5 and np.mean(gray < 160) > 0.001, index
+        live = app.viewer.pixels().mean(axis=-1)
+        assert np.mean(live > 230) > 0.5 and np.mean(live < 160) > 0.001
+        assert 'href="data:image/gif;base64,' in app.render_link.value
+        assert not app.render_button.disabled and app.cancel_button.layout.display == "none"
+        assert app.status.value.startswith('<span class="kfanim-info">rendered loop-the-loop.gif')
+    finally:
+        app.viewer.close()
+
+
+def test_cancel_stops_the_render_promptly_and_offers_no_file():
+    import asyncio
+
+    app = st.Studio()
+
+    async def cancel_after_three_frames(app):
+        job = app.start_render(".gif", size=(96, 72))
+        while app.render_progress.value < 3:
+            await asyncio.sleep(0.005)
+        app.cancel_button.click()
+        at_cancel = app.render_progress.value
+        while not job.finished.is_set():
+            await asyncio.sleep(0.005)
+        return job, at_cancel
+
+    try:
+        app.render_link.value = "an older link"
+        job, at_cancel = run_in_loop(app, cancel_after_three_frames)
+        assert isinstance(job.error, st.render.RenderCancelled) and job.path is None
+        job.thread.join(5)
+        assert not job.thread.is_alive()
+        assert job.frames_done <= at_cancel + 2 < 180  # stopped within a frame or two
+        assert list(Path(app._scratch.name).iterdir()) == []  # no file, no partial file
+        assert app.render_link.value == "" and app.last_render is None
+        assert app.status.value == (
+            '<span class="kfanim-info">render cancelled: no file was written</span>'
+        )
+        assert not app.render_button.disabled and app.cancel_button.layout.display == "none"
+        job = app.start_render(".gif", size=(32, 24))  # and the next render works
+        assert job.wait(60) and job.path.exists() and app.last_render == job.path
+    finally:
+        app.viewer.close()
+
+
+def test_a_second_render_while_one_runs_is_refused():
+    app = st.Studio(animation=short_animation(fps=8.0, duration=1.0))
+    try:
+        job = app.start_render(".gif", size=(32, 24))
+        with pytest.raises(kf.KeyframeError, match="a render is running already"):
+            app.start_render(".gif", size=(32, 24))
+        assert job.wait(60) and job.error is None
+    finally:
+        app.viewer.close()
+
+
+@pytest.mark.parametrize(("fps", "duration"), [(30.0, 6.0), (24.0, 2.0), (25.0, 1.0)])
+def test_gif_frame_delays_average_one_over_fps(fps, duration):
+    """GIF delays are whole centiseconds: alternated, they average 1/fps (30 fps: 3, 3, 4 cs).
+    Over any 3 frames the time is within 1 cs of 3/fps; over the whole file it is exact."""
+    animation = (
+        kf.default_animation() if fps == 30.0 else short_animation(fps=fps, duration=duration)
+    )
+    app = st.Studio(animation=animation)
+    try:
+        job = app.start_render(".gif", size=(48, 36))
+        assert job.wait(120) and job.error is None, job.error
+        durations = np.array(gif_durations(job.path), dtype=float)  # ms, as Pillow reads them
+        frames = round(duration * fps)
+        assert len(durations) == frames
+        assert set(durations) <= {10 * np.floor(100 / fps), 10 * np.ceil(100 / fps)}
+        window = np.convolve(durations, np.ones(3), mode="valid")
+        assert np.all(np.abs(window - 3000.0 / fps) <= 10.0), window
+        assert durations.sum() == pytest.approx(1000.0 * frames / fps, abs=1e-9)
     finally:
         app.viewer.close()
 

@@ -96,7 +96,8 @@ def test_display_bundle_has_widget_text_and_png(factory):
     assert explorer.figure.canvas in explorer.view.children
     assert explorer.status in explorer.view.children
     assert explorer.last_error is None
-    assert explorer.figure.canvas._data_url == "data:image/png;base64," + bundle["image/png"]
+    # a page that restores the widget without a kernel shows the same picture
+    assert explorer.figure.canvas.fallback == base64.b64decode(bundle["image/png"])
 
 
 @pytest.mark.parametrize("factory", FACTORIES, ids=lambda f: f.__name__)
@@ -289,7 +290,9 @@ def test_hermite_dragging_a_key_past_its_neighbour_shows_a_message():
     before = explorer.times.copy()
     start = (before[1], explorer.values[1])
     drag(explorer, ax, start, (before[2] + 0.3, explorer.values[1]), steps=1)
-    assert "strictly increasing" in explorer.status.value
+    assert "key 1 cannot move to t = 2.80: it must stay between key 0 (t = 0.00) and key 2" in (
+        explorer.status.value
+    )
     assert "key 1 cannot move" in explorer.last_error
     assert_allclose(explorer.times, before)
     # back in range: the message goes away
@@ -441,7 +444,10 @@ def test_catmull_rom_mouse_drag_and_bad_time():
     assert_catmull_rom_plot_matches(explorer)
     before = explorer.times.copy()
     explorer.controls["time"].value = 4.5  # past key 4
-    assert "times must be strictly increasing" in explorer.status.value
+    assert "its time = 4.5: key 3 cannot move to t = 4.50: it must stay between key 2" in (
+        explorer.status.value
+    )
+    assert explorer.controls["time"].value == explorer.times[3]
     assert_allclose(explorer.times, before)
 
 
@@ -563,7 +569,10 @@ def test_bspline_bad_knot_shows_a_message_and_keeps_the_curve():
     explorer.controls["mode"].value = "moved"
     before = np.array(explorer.curve.knots)
     explorer.controls["knot"].value = 0.9  # past the next knot 0.75
-    assert "knots must be non-decreasing" in explorer.status.value
+    assert "the inner knot must stay between its neighbours 0.25 and 0.75" in (
+        explorer.status.value
+    )
+    assert explorer.controls["knot"].value == explorer.knot_value == 0.5
     assert_allclose(explorer.curve.knots, before)
 
 
@@ -630,12 +639,14 @@ def test_snapshot_draws_the_captions_only_into_the_picture():
 def test_a_browser_view_makes_every_frame_go_out():
     explorer = widgets.bezier_explorer()
     sent = []
-    explorer.figure.canvas.send_binary = lambda data: sent.append(len(data))
+    canvas = explorer.figure.canvas
+    canvas.send = lambda message, buffers=None: sent.append((message["type"], buffers))
     explorer.controls["u"].value = 0.5
     assert sent == []  # no front-end yet: render only
-    explorer.figure.canvas._handle_custom_msg({"type": "initialized"}, [])
+    canvas._on_frame_message(canvas, {"type": "ready"}, [])
+    assert [kind for kind, _ in sent] == ["frame"]  # the new view gets the picture at once
     explorer.controls["u"].value = 0.6
-    assert len(sent) == 1 and sent[0] > 0
+    assert [kind for kind, _ in sent] == ["frame", "frame"] and len(sent[1][1][0]) > 0
 
 
 def test_bench_explorers_quick_run_gives_a_row_per_case():

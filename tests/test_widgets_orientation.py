@@ -8,6 +8,8 @@ each kind is built per module (small render sizes) and shared.
 from __future__ import annotations
 
 import base64
+import html
+import re
 
 import numpy as np
 import pytest
@@ -18,7 +20,13 @@ from kfanim.widgets._key_pair import _nose
 from kfanim.widgets._scene_frame import SAMPLES
 from kfanim.widgets.angles import angles_explorer, fixed_euler_explorer
 from kfanim.widgets.gimbal import euler_interpolation_explorer, gimbal_explorer
-from kfanim.widgets.matrix_lerp import matrix_lerp_explorer
+from kfanim.widgets.matrix_lerp import (
+    PAIRS,
+    ZERO_COLUMN,
+    angle_text,
+    column_angles,
+    matrix_lerp_explorer,
+)
 from kfanim.widgets.rigid import rigid_transform_explorer
 from kfanim.widgets.slerp import (
     ORIENTATION_METHODS,
@@ -98,8 +106,10 @@ def test_two_rigid_transformations_compose_to_a_rigid_one(rigid):
     assert np.allclose(points(rigid, "mesh"), expected, atol=1e-9)
     expect_pose(rigid, "first", first.as_matrix(), t1)
     assert rigid.viewer._actors[id(rigid.meshes["first"])].visibility is True
-    assert "det R = 1.000000" in rigid.readout.value
-    assert "||R<sup>T</sup>R &minus; I|| = 0.000000" in rigid.readout.value
+    assert "det R = 1.000:" in rigid.readout.value
+    shown = re.search(r"I\|\| = (0|(\d)&times;10<sup>(-\d+)</sup>),", rigid.readout.value)
+    assert shown, rigid.readout.value  # rounding only: 0 or a few times 10^-16, not 0.000000
+    assert shown.group(1) == "0" or float(f"{shown.group(2)}e{shown.group(3)}") < 1e-12
 
 
 def test_rigid_explorer_extremes_and_bundle(rigid):
@@ -156,6 +166,31 @@ def test_a_singular_lerp_shows_a_message_and_never_raises(lerp):
         lerp.controls["u"].value = value
         assert lerp.last_error is None
     check_bundle(lerp)
+
+
+def test_an_angle_next_to_a_zero_length_column_is_undefined(lerp):
+    rng = np.random.default_rng(6)
+    for _ in range(20):  # the class: any column shorter than the tolerance, any matrix
+        matrix = rng.normal(size=(3, 3))
+        short = int(rng.integers(3))
+        matrix[:, short] *= rng.choice([0.0, 1e-12, 1e-10])
+        angles = column_angles(kf.orthonormality(matrix))
+        norms = np.linalg.norm(matrix, axis=0)
+        cos = [matrix[:, i] @ matrix[:, j] / max(norms[i] * norms[j], 1e-300) for i, j in PAIRS]
+        for k, (i, j) in enumerate(PAIRS):
+            if short in (i, j):
+                assert np.isnan(angles[k]) and angle_text(angles[k]) == "undefined"
+            else:  # the oracle: arccos of the normalized dot product
+                assert angles[k] == pytest.approx(np.degrees(np.arccos(cos[k])), abs=1e-6)
+    long = np.diag([ZERO_COLUMN * 10, 1.0, 1.0])  # just above the tolerance: measured
+    assert np.allclose(column_angles(kf.orthonormality(long)), 90.0)
+    singular = next(name for name in lerp.presets if "180" in name)
+    set_controls(lerp, keys=singular, u=0.5)  # I -> 180 about y: columns a and c vanish
+    assert "(c, a) = undefined, undefined, undefined" in lerp.readout.value
+    assert "90.0" not in lerp.readout.value.split("angles (a, b)")[1]
+    assert np.isnan(lerp.dots["right"].get_ydata()).all()  # no dot drawn at a made-up 90
+    lerp.controls["u"].value = 0.3
+    assert "undefined" not in lerp.readout.value
 
 
 def test_your_own_keys_come_first_and_must_be_rotations():
@@ -247,6 +282,47 @@ def test_the_gauge_shows_the_core_measure(gimbal):
         measure = float(kf.gimbal_lock_measure(gimbal.angles(), "yxz", kind="euler"))
         assert gimbal.gauge.value == pytest.approx(1.0 - measure)
     assert gimbal.gauge.value == pytest.approx(1.0) and gimbal.gauge.bar_style == "danger"
+
+
+def sigma_min_by_scipy(degrees, order="yxz"):
+    """The smallest singular value of J = [axis 1, axis 2 after turn 1, axis 3 after 1, 2]."""
+    first = np.eye(3)["xyz".index(order[0])]
+    turn1 = Rotation.from_euler(order[0], degrees[0], degrees=True)
+    turn2 = Rotation.from_euler(order[1], degrees[1], degrees=True)
+    second = turn1.apply(np.eye(3)["xyz".index(order[1])])
+    third = (turn1 * turn2).apply(np.eye(3)["xyz".index(order[2])])
+    jacobian = np.column_stack([first, second, third])
+    return float(np.linalg.svd(jacobian, compute_uv=False).min())
+
+
+def test_one_lock_scale_in_both_lesson_08_explorers(gimbal, euler_lerp):
+    """0 = free, 1 = locked, said under the gauge and in both readouts."""
+
+    def text(widget):
+        return html.unescape(widget.value).replace("\xa0", " ")
+
+    assert gimbal.gauge.description == "gimbal lock"
+    shown, todo = [], [gimbal.view]
+    while todo:  # every HTML text in the explorer's view
+        widget = todo.pop()
+        todo.extend(getattr(widget, "children", ()))
+        if isinstance(getattr(widget, "value", None), str):
+            shown.append(text(widget))
+    scale = [label for label in shown if label.endswith(">0 = free, 1 = locked</div>")]
+    assert len(scale) == 1, shown  # the gauge's own label, apart from the readout
+    for pitch in (0.0, 45.0, 90.0):
+        set_controls(gimbal, angle0=30.0, angle1=pitch, angle2=10.0)
+        closeness = 1.0 - sigma_min_by_scipy([30.0, pitch, 10.0])
+        assert gimbal.gauge.value == pytest.approx(closeness, abs=1e-9)
+        assert f"= {closeness:.2f} (0 = free, 1 = locked)" in text(gimbal.readout)
+    assert gimbal.gauge.value == pytest.approx(1.0)  # locked: the gauge is full
+    through = next(name for name in euler_lerp.presets if "through lock" in name)
+    set_controls(euler_lerp, keys=through, u=0.5)  # lerped pitch 90: locked
+    assert "closeness to gimbal lock 1.00 (0 = free, 1 = locked)" in text(euler_lerp.readout)
+    set_controls(euler_lerp, keys=through, u=0.0)  # pitch 45
+    expected = 1.0 - sigma_min_by_scipy([0.0, 45.0, 0.0])
+    assert f"closeness to gimbal lock {expected:.2f} (0 = free" in text(euler_lerp.readout)
+    assert "measure" not in euler_lerp.readout.value
 
 
 def test_at_pitch_90_yaw_and_roll_make_the_same_motion(gimbal):

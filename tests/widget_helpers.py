@@ -2,17 +2,15 @@
 
 from __future__ import annotations
 
-import datetime
-
 
 def upload(widget, data: bytes, name: str) -> None:
-    """What the browser does: set the FileUpload's value (one file)."""
-    widget.value = (
-        {
-            "name": name,
-            "type": "application/octet-stream",
-            "size": len(data),
-            "content": memoryview(data),
-            "last_modified": datetime.datetime(2024, 1, 1, tzinfo=datetime.UTC),
-        },
-    )
+    """What the browser does with one file in kfanim's upload button (``widgets/_upload.py``):
+    a file over ``max_bytes`` is refused there (only its name and size are sent), any other is
+    sent in pieces of ``chunk_bytes``."""
+    if len(data) > widget.max_bytes:
+        widget._handle_custom_msg({"event": "refused", "name": name, "size": len(data)}, [])
+        return
+    for offset in range(0, max(len(data), 1), widget.chunk_bytes):
+        piece = data[offset : offset + widget.chunk_bytes]
+        content = {"event": "chunk", "id": 1, "name": name, "size": len(data), "offset": offset}
+        widget._handle_custom_msg(content, [memoryview(piece)] if piece else [])

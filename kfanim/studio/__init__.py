@@ -10,7 +10,9 @@
 - a 3D view of the mesh playing the animation, its motion path and onion-skin ghosts;
 - fields to edit the selected key (angles in degrees on screen, radians in the data), buttons
   to add and delete keys, load and save the animation (JSON), load a mesh (OBJ, PLY, STL) and
-  render the animation to a GIF or MP4.
+  render the animation to a GIF or MP4. The upload buttons refuse a file over the studio's
+  limit in the browser, before it is sent (``files.py``); a render runs in the background
+  with a progress bar and a Cancel button while the studio stays live (``render.py``).
 
 Every edit is a transaction (DESIGN.md). The whole state is one ``StudioState`` (animation,
 mesh, time, selection, chosen track, display options); an edit builds the new state with the

@@ -24,10 +24,9 @@ from .files import (
     FileControls,
     read_animation,
     read_mesh,
-    upload_entry,
 )
 from .graph_editor import GraphEditor
-from .render import RenderControls
+from .render import RenderControls, render_outcome
 from .state import (
     COMPONENT_COLORS,
     GRAPH_SAMPLES,
@@ -110,12 +109,16 @@ class Studio(FramePlayer, Explorer):
         self._build_time_controls()
         self._build_view_controls()
         self._build_key_controls()
-        self.files = FileControls(self._on_animation_upload, self._on_mesh_upload, self._on_default)
-        self.renderer = RenderControls(self._on_render)
+        self.files = FileControls(
+            self._on_animation_upload, self._on_mesh_upload, self._on_default,
+            self.MAX_ANIMATION_BYTES, self.MAX_MESH_BYTES,
+        )  # fmt: skip
+        self.renderer = RenderControls(self._on_render, self._on_cancel_render)
         for name in ("animation_upload", "mesh_upload", "default_button", "download"):
             setattr(self, name, getattr(self.files, name))
         for name in ("render_format", "render_button", "render_progress", "render_link"):
             setattr(self, name, getattr(self.renderer, name))
+        self.cancel_button = self.renderer.cancel_button
 
     def _build_time_controls(self) -> None:
         """Play, the frame slider and the clock."""
@@ -569,8 +572,9 @@ class Studio(FramePlayer, Explorer):
         self._commit(f"a ghost every {every:g} s" if every > 0 else "no ghosts", ghost_every=every)
 
     @transaction("load an animation file")
-    def load_animation_bytes(self, data: bytes, name: str = "<upload>") -> None:
-        """Replace the animation by the one in ``data`` (validated); unchanged if invalid."""
+    def load_animation_bytes(self, data, name: str = "<upload>") -> None:
+        """Replace the animation by the one in ``data`` (bytes, or an ``Upload`` of the upload
+        button: one refused in the browser gets the kernel's message); unchanged if invalid."""
         name = _printable(str(name))
         self._open(read_animation(data, name, self.MAX_ANIMATION_BYTES), f"loaded {name}")
 
@@ -591,8 +595,9 @@ class Studio(FramePlayer, Explorer):
         )
 
     @transaction("load a mesh file")
-    def load_mesh_bytes(self, data: bytes, name: str) -> None:
-        """Replace the mesh by the OBJ, PLY or STL file in ``data``; unchanged if invalid."""
+    def load_mesh_bytes(self, data, name: str) -> None:
+        """Replace the mesh by the OBJ, PLY or STL file in ``data`` (bytes, or an ``Upload``);
+        unchanged if invalid."""
         name = _printable(str(name))
         mesh = read_mesh(data, name, self._scratch.name, self.MAX_MESH_BYTES)
         self._show_mesh(mesh, f"loaded mesh {name}: {mesh.vertices.shape[0]} vertices")
@@ -625,13 +630,27 @@ class Studio(FramePlayer, Explorer):
         )
 
     def render_file(self, suffix: str = ".gif", size: tuple[int, int] | None = None) -> Path:
-        """Render the animation to a GIF or MP4 in the studio's scratch folder; offer it."""
+        """Render the animation to a GIF or MP4 in the studio's scratch folder now; offer it."""
         path = self.renderer.render(
             self.animation, self.mesh, self._scratch.name, suffix, size or self.RENDER_SIZE
         )
-        self.last_render = path
-        self.show_info(f"rendered {path.name}: {path.stat().st_size / 1024:.0f} kB")
+        self._rendered(path, None)
         return path
+
+    def start_render(self, suffix: str = ".gif", size: tuple[int, int] | None = None):
+        """Render in the background (the Render button): the page stays live, the progress bar
+        follows, Cancel stops it; returns the ``RenderJob`` (``wait()``, ``cancel()``)."""
+        job = self.renderer.start(
+            self.animation, self.mesh, self._scratch.name, suffix, size or self.RENDER_SIZE,
+            self._rendered,
+        )  # fmt: skip
+        self.show_info(f"rendering the {suffix[1:].upper()} in the background: Cancel stops it")
+        return job
+
+    def _rendered(self, path: Path | None, error: BaseException | None) -> None:
+        self.last_render = path or self.last_render
+        text, failed = render_outcome(path, error)
+        (self.show_error if failed else self.show_info)(text)
 
     # -- callbacks (guarded: one transaction each; an error becomes the message line) -----
     @in_scene_thread
@@ -702,38 +721,29 @@ class Studio(FramePlayer, Explorer):
         self._update_path()
         self._show_time()
 
-    def _take_upload(self, change, upload: widgets.FileUpload, load) -> None:
-        """Pass the uploaded file's bytes and name to ``load``, then empty the upload button."""
-        if not change["new"]:
-            return
-        try:
-            load(*upload_entry(change))
-        finally:
-            with self.restoring():
-                upload.value = ()
+    @in_scene_thread
+    @guarded
+    def _on_animation_upload(self, upload) -> None:  # a FileButton's Upload (files.py)
+        self.load_animation_bytes(upload, upload.name)
 
     @in_scene_thread
     @guarded
-    def _on_animation_upload(self, change) -> None:
-        self._take_upload(change, self.files.animation_upload, self.load_animation_bytes)
-
-    @in_scene_thread
-    @guarded
-    def _on_mesh_upload(self, change) -> None:
-        self._take_upload(change, self.files.mesh_upload, self.load_mesh_bytes)
+    def _on_mesh_upload(self, upload) -> None:
+        self.load_mesh_bytes(upload, upload.name)
 
     @in_scene_thread
     @guarded
     def _on_default(self, _button) -> None:
         self.start_over()
 
+    @in_scene_thread
     @guarded
     def _on_render(self, _button) -> None:
-        self.render_button.disabled = True
-        try:
-            self.render_file(self.render_format.value)
-        finally:
-            self.render_button.disabled = False
+        self.start_render(self.render_format.value)
+
+    @guarded
+    def _on_cancel_render(self, _button) -> None:
+        self.renderer.cancel()
 
     # -- mouse on the timeline and the graph editor ---------------------------------------
     @in_scene_thread

@@ -1,7 +1,9 @@
 """The Studio's files: load an animation (JSON) or a mesh (OBJ, PLY, STL), save the animation.
 
 Uploads are refused past ``MAX_ANIMATION_BYTES`` / ``MAX_MESH_BYTES`` with a message that
-names the file; downloads are data: links (they work in Voila and offline).
+names the file: in the browser, before the file is sent (``kfanim.widgets._upload.FileButton``
+checks its size there), and again in the kernel, with the same message. Downloads are data:
+links (they work in Voila and offline).
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import ipywidgets as widgets
 from ..keyframes import Animation, KeyframeError, dumps_animation, loads_animation
 from ..mesh import Mesh, load_mesh
 from ..widgets._base import _printable
+from ..widgets._upload import FileButton, Upload
 from .state import check_animation
 
 MESH_SUFFIXES = (".obj", ".ply", ".stl")
@@ -42,8 +45,12 @@ def _too_large(name: str, size: int, limit: int) -> str:
     return f"{name}: the file is too large: {size:,} bytes; the studio takes at most {limit:,}"
 
 
-def read_animation(data: bytes, name: str, max_bytes: int = MAX_ANIMATION_BYTES) -> Animation:
+def read_animation(
+    data: bytes | Upload, name: str, max_bytes: int = MAX_ANIMATION_BYTES
+) -> Animation:
     """The animation in the uploaded ``data``, validated for the studio (a KeyframeError)."""
+    if isinstance(data, Upload):
+        data = upload_content(data, max_bytes)
     if len(data) > max_bytes:
         raise KeyframeError(_too_large(name, len(data), max_bytes))
     animation = loads_animation(bytes(data), source=name, max_bytes=max_bytes)
@@ -54,8 +61,12 @@ def read_animation(data: bytes, name: str, max_bytes: int = MAX_ANIMATION_BYTES)
     return animation
 
 
-def read_mesh(data: bytes, name: str, folder: str, max_bytes: int = MAX_MESH_BYTES) -> Mesh:
+def read_mesh(
+    data: bytes | Upload, name: str, folder: str, max_bytes: int = MAX_MESH_BYTES
+) -> Mesh:
     """The OBJ, PLY or STL mesh in ``data`` (written to ``folder`` for the loader, then gone)."""
+    if isinstance(data, Upload):
+        data = upload_content(data, max_bytes)
     suffix = Path(name).suffix.lower()
     if suffix not in MESH_SUFFIXES:
         raise ValueError(
@@ -73,31 +84,36 @@ def read_mesh(data: bytes, name: str, folder: str, max_bytes: int = MAX_MESH_BYT
         path.unlink(missing_ok=True)
 
 
-def upload_entry(change) -> tuple[bytes, str] | None:
-    """``(bytes, name)`` of the file in a FileUpload's change, or None for an emptied one."""
-    if not change["new"]:
-        return None
-    entry = change["new"][0]
-    name = entry.get("name", "<upload>") if isinstance(entry, dict) else "<upload>"
-    content = entry["content"] if isinstance(entry, dict) else entry
-    try:
-        return bytes(content), str(name)
-    except (TypeError, ValueError) as exc:
-        raise KeyframeError(f"{_printable(str(name))}: the upload holds no bytes") from exc
+def upload_content(upload: Upload, max_bytes: int) -> bytes:
+    """The bytes of a file from the browser; a refused one raises the kernel's own message
+    (``name: the file is too large: N bytes; the studio takes at most M``)."""
+    name = _printable(upload.name)
+    if upload.refused == "too large" or upload.size > max_bytes:
+        raise KeyframeError(_too_large(name, upload.size, max_bytes))
+    if upload.refused is not None or upload.content is None:
+        raise KeyframeError(f"{name}: the upload failed: {upload.refused or 'no bytes arrived'}")
+    return upload.content
 
 
 class FileControls:
     """Load animation, Save animation (a link), Load mesh and Bundled default."""
 
-    def __init__(self, on_animation_upload, on_mesh_upload, on_default) -> None:
-        self.animation_upload = widgets.FileUpload(
-            accept=".json", multiple=False, description="Load animation"
-        )
-        self.animation_upload.observe(on_animation_upload, names="value")
-        self.mesh_upload = widgets.FileUpload(
-            accept=",".join(MESH_SUFFIXES), multiple=False, description="Load mesh"
-        )
-        self.mesh_upload.observe(on_mesh_upload, names="value")
+    def __init__(
+        self,
+        on_animation_upload,
+        on_mesh_upload,
+        on_default,
+        max_animation_bytes: int = MAX_ANIMATION_BYTES,
+        max_mesh_bytes: int = MAX_MESH_BYTES,
+    ) -> None:
+        self.animation_upload = FileButton(
+            "Load animation", ".json", max_animation_bytes, on_animation_upload,
+            tooltip=f"an animation file (JSON) of at most {max_animation_bytes:,} bytes",
+        )  # fmt: skip
+        self.mesh_upload = FileButton(
+            "Load mesh", ",".join(MESH_SUFFIXES), max_mesh_bytes, on_mesh_upload,
+            tooltip=f"a mesh (OBJ, PLY, STL) of at most {max_mesh_bytes:,} bytes",
+        )  # fmt: skip
         self.default_button = widgets.Button(
             description="Bundled default", icon="undo", tooltip="the bundled animation and airplane"
         )

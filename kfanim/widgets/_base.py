@@ -70,6 +70,7 @@ def _run(self, call: Callable, action: str | None, reraise: bool):
                 self.clear_message()  # an edit went through: an older warning no longer applies
         return result
     self.roll_back()
+    self.sync_controls()
     text, label = describe(failure), getattr(failure, "_kfanim_action", None)
     if label and not text.startswith(f"{label}: "):
         text = f"{label}: {text}"
@@ -116,6 +117,9 @@ def _change_label(explorer, change) -> str:
     """The step a control's change is, for messages: ``u = nan``."""
     new = change["new"]
     shown = f"{new!r}" if isinstance(new, int | float | str | type(None)) else type(new).__name__
+    if isinstance(new, float) and np.isfinite(new):  # 4.74, not 4.739999999999999
+        readable = 1e-4 <= abs(new) < 1e6
+        shown = f"{new:.4f}".rstrip("0").rstrip(".") if readable else f"{new:.4g}"
     return f"{_control_name(explorer, change['owner'])} = {shown[:60]}"
 
 
@@ -347,6 +351,23 @@ class Explorer:
             pass
         finally:
             actions.pop()
+
+    def _sync_controls(self) -> None:
+        """Show the state on every control (overridden by explorers whose controls show
+        entries of the state, e.g. the chosen key's time); called after a refused edit."""
+
+    def sync_controls(self) -> None:
+        """After a refused edit: write every control back from the state, and send each
+        control's value to the page even where it did not change in the kernel (the page may
+        still show the refused value). Never raises: the refusal's message is the news."""
+        try:
+            with self.restoring():
+                self._sync_controls()
+            for widget in self._state_controls().values():
+                if getattr(widget, "comm", None) is not None:  # a choice syncs its index
+                    widget.send_state("index" if isinstance(widget, _Selection) else "value")
+        except Exception:  # noqa: BLE001, S110 - the state is already rolled back
+            pass
 
     # -- messages -----------------------------------------------------------------------
     def show_error(self, error: Exception | str) -> None:

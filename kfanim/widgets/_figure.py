@@ -8,6 +8,7 @@ and blits (``kfanim.plot.Blitter``); only a change of axis limits costs a full r
 
 from __future__ import annotations
 
+import base64
 import functools
 from contextlib import contextmanager
 
@@ -77,6 +78,35 @@ def ring(ax, markersize: float = 12):
     return empty_line(ax, "o", markersize=markersize, **style)
 
 
+def room_for_text(figure, pad_px: float = 3.0) -> None:
+    """Grow ``figure`` by the margins its text needs, keeping every axes' size in pixels: a
+    label or tick label that would stick out of the canvas (readable fonts need room) moves
+    inside it, and nothing else changes."""
+    renderer = figure.canvas.get_renderer()
+    tight = figure.get_tightbbox(renderer)  # inches
+    if tight is None:
+        return
+    width, height = figure.get_size_inches()
+    pad = pad_px / figure.dpi
+    left, bottom = max(0.0, pad - tight.x0), max(0.0, pad - tight.y0)
+    right, top = max(0.0, tight.x1 + pad - width), max(0.0, tight.y1 + pad - height)
+    if max(left, bottom, right, top) <= 0.5 / figure.dpi:
+        return
+    places = [(ax, ax.get_position(original=True)) for ax in figure.axes]
+    new_width, new_height = width + left + right, height + bottom + top
+    figure.set_size_inches(new_width, new_height, forward=False)
+    for ax, box in places:
+        ax.set_position(
+            [
+                (box.x0 * width + left) / new_width,
+                (box.y0 * height + bottom) / new_height,
+                box.width * width / new_width,
+                box.height * height / new_height,
+            ],
+            which="both",
+        )
+
+
 # -- the common frame ---------------------------------------------------------------------
 
 
@@ -125,6 +155,8 @@ class FigureExplorer(Explorer):
 
     def _finish(self, moving, rows) -> None:
         """Create the Blitter and the view, then draw the first state (a full draw)."""
+        plot.readable_text(self.figure)  # no text under 11 px, whatever an explorer asked for
+        room_for_text(self.figure)  # and none cut off at the edge of the canvas
         self.blitter = plot.Blitter(self.figure, moving)
         self.view = widgets.VBox([*rows, self.figure.canvas, self.status])
         self.update(full=True)
@@ -149,7 +181,7 @@ class FigureExplorer(Explorer):
     # next to the canvas; the static picture (GitHub, nbviewer) gets them drawn into the axes.
     def _caption_text(self, ax, x: float = 0.01, y: float = 0.97, **style):
         """An invisible text box in ``ax`` that only ``snapshot_png`` shows."""
-        style = {"va": "top", "fontsize": 7.5, **style}
+        style = {"va": "top", "fontsize": plot.points(plot.TEXT_PX["text"], self.figure), **style}
         text = ax.text(
             x,
             y,
@@ -171,10 +203,8 @@ class FigureExplorer(Explorer):
         # The same picture as the canvas' saved state: a front-end that restores the widgets
         # without a kernel (nbviewer, JupyterLab before running) then shows it in the canvas.
         canvas = self.figure.canvas
-        if hasattr(canvas, "syncing_data_url"):
-            canvas.syncing_data_url = True
-            canvas._data_url = "data:image/png;base64," + bundle["image/png"]
-            canvas.syncing_data_url = False
+        if hasattr(canvas, "fallback"):
+            canvas.fallback = base64.b64decode(bundle["image/png"])
         return bundle
 
     def snapshot_png(self) -> bytes:

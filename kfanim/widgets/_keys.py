@@ -10,7 +10,7 @@ import numpy as np
 from .. import plot
 from ..plot import COLORS
 from ._figure import SAMPLES, FigureExplorer, callback
-from ._layout import Panel
+from ._layout import Panel, num
 
 
 def derivative_panels(vel_at, acc_at, sharex: str = "curve") -> dict[str, Panel]:
@@ -31,6 +31,8 @@ class KeyedExplorer(FigureExplorer):
 
     _key_fields: tuple = (("value", "values"),)
     _state: tuple = ("times", "values")
+    #: controls that show one attribute of the state as it is: ``(control, attribute)`` pairs
+    _shown_attributes: tuple = ()
 
     def _curve_for(self, **state):  # pragma: no cover - each explorer has one
         raise NotImplementedError
@@ -40,6 +42,13 @@ class KeyedExplorer(FigureExplorer):
         self._show_on("key", self.key)
         for control, array in self._key_fields:
             self._show_on(control, float(getattr(self, array)[self.key]))
+
+    def _sync_controls(self) -> None:
+        """Every control from the state (after a refused edit): the chosen key's entries and
+        the attributes the other controls show."""
+        self._show_key()
+        for control, attribute in self._shown_attributes:
+            self._show_on(control, getattr(self, attribute))
 
     @callback
     def _on_key(self, change) -> None:
@@ -64,13 +73,29 @@ class KeyedExplorer(FigureExplorer):
         return edited
 
     def _move_key(self, index: int, t: float, value: float) -> None:
-        """Move key ``index`` to ``(t, value)``; the core's message says why it cannot."""
+        """Move key ``index`` to ``(t, value)``; the message says why it cannot (a key stays
+        between its neighbours in time; otherwise the core's reason)."""
         times, values = self.times.copy(), self.values.copy()
+        where = f"key {index} cannot move to t = {num(t, 2)}"
+        before = times[index - 1] if index > 0 else -np.inf
+        after = times[index + 1] if index + 1 < times.size else np.inf
+        if np.isfinite(t) and not before < t < after:
+
+            def key_at(k: int) -> str:
+                return f"key {k} (t = {num(times[k], 2)})"
+
+            if index == 0:
+                reason = f"it must stay before {key_at(1)}"
+            elif index + 1 == times.size:
+                reason = f"it must stay after {key_at(index - 1)}"
+            else:
+                reason = f"it must stay between {key_at(index - 1)} and {key_at(index + 1)}"
+            raise ValueError(f"{where}: {reason}")
         times[index], values[index] = t, value
         try:
             self._apply(times=times, values=values)
         except ValueError as error:
-            raise ValueError(f"key {index} cannot move to t = {t:.2f}: {error}") from error
+            raise ValueError(f"{where}: {error}") from error
 
     def _derivative_axes(self, vel, acc) -> None:
         """``self.vel`` and ``self.acc``: the derivative panels on these axes, with key lines."""

@@ -25,8 +25,9 @@ above the other), a widget stands for itself; rows and columns nest::
 
     rows = arrange([(key, value, tangent), (segment, u), readout], status_line)
 
-``float_slider``, ``int_slider`` and ``dropdown`` make the controls in the lessons' one look
-(continuous update, a label column of fixed width).
+``float_slider``, ``int_slider``, ``dropdown`` and ``toggle_buttons`` make the controls in the
+lessons' one look (continuous update, a label column as wide as the widest of its text and the
+width asked for: a description is never cut to "number of ke...").
 
 Only what a field says is passed on: a ``Grid`` field left ``None`` keeps matplotlib's default,
 and a ``Panel`` with no title or labels gets none (every panel is styled by
@@ -39,10 +40,22 @@ from dataclasses import dataclass
 from typing import Any
 
 import ipywidgets as widgets
+import numpy as np
 
 from .. import plot
 
-__all__ = ["Grid", "Panel", "arrange", "dropdown", "float_slider", "int_slider", "place", "row"]
+__all__ = [
+    "Grid",
+    "Panel",
+    "arrange",
+    "dropdown",
+    "float_slider",
+    "int_slider",
+    "place",
+    "row",
+    "text_width",
+    "toggle_buttons",
+]
 
 
 # -- panels ---------------------------------------------------------------------------------------
@@ -135,10 +148,58 @@ def num(x: float, digits: int = 3) -> str:
     return f"{round(float(x), digits) + 0.0:.{digits}f}"
 
 
+def factor(x: float, digits: int = 3) -> str:
+    """A number as a factor or a subtrahend: in parentheses when negative, ``(-0.500)``, so a
+    formula never reads ``u·-0.5`` or ``1.0 - -0.5``."""
+    text = num(x, digits)
+    return f"({text})" if text.startswith("-") else text
+
+
+def signed_sum(terms, digits: int = 3) -> str:
+    """The terms of a sum for display: ``0.055 - 0.019 + 0.162`` (never ``+ -0.019``)."""
+    shown = [num(term, digits) for term in terms]
+    text = shown[0] if shown else num(0.0, digits)
+    for term in shown[1:]:
+        text += f" - {term[1:]}" if term.startswith("-") else f" + {term}"
+    return text
+
+
+#: The widgets' font in JupyterLab (``--jp-widgets-font-size``, 13 px); labels are measured
+#: in DejaVu Sans, wider than the usual UI fonts, so a label that fits here fits there.
+WIDGET_FONT_PX = 13.0
+LABEL_PADDING_PX = 4.0
+BUTTON_PADDING_PX = 12.0  # a button's text sits between paddings of about 12 px
+
+
+def text_width(text: str, font_px: float = WIDGET_FONT_PX) -> float:
+    """The width in pixels of ``text`` set in the widgets' font at ``font_px``."""
+    from matplotlib.font_manager import FontProperties
+    from matplotlib.textpath import TextToPath
+
+    font = FontProperties(family="DejaVu Sans", size=font_px)
+    width, _, _ = TextToPath().get_text_width_height_descent(str(text), font, ismath=False)
+    return float(width)
+
+
+def _px(width: str) -> float:
+    return float(str(width).strip().removesuffix("px"))
+
+
+def fitted(description: str, width: str, label_width: str) -> tuple[str, str]:
+    """``(width, label_width)``: the label column widened to hold ``description`` (never
+    truncated, "number of ke..."), the whole control widened by as much so that its slider
+    or list keeps its length."""
+    label = _px(label_width)
+    needed = float(np.ceil(text_width(description) + LABEL_PADDING_PX))
+    grow = max(0.0, needed - label)
+    return f"{_px(width) + grow:.0f}px", f"{label + grow:.0f}px"
+
+
 def float_slider(
     description, value, low, high, step=0.01, fmt=".2f", width="320px", label_width="100px"
 ):
     """A slider of floats in the lessons' look (updates while dragged)."""
+    width, label_width = fitted(description, width, label_width)
     return widgets.FloatSlider(
         value=float(value),
         min=float(low),
@@ -154,6 +215,7 @@ def float_slider(
 
 def int_slider(description, value, low, high, width="320px", label_width="100px"):
     """A slider of integers in the lessons' look (updates while dragged)."""
+    width, label_width = fitted(description, width, label_width)
     return widgets.IntSlider(
         value=int(value),
         min=int(low),
@@ -167,10 +229,24 @@ def int_slider(description, value, low, high, width="320px", label_width="100px"
 
 def dropdown(description, options, value, width="220px", label_width="60px"):
     """A drop-down list in the lessons' look; ``options`` as ipywidgets takes them."""
+    width, label_width = fitted(description, width, label_width)
     return widgets.Dropdown(
         options=options,
         value=value,
         description=description,
         layout=widgets.Layout(width=width),
         style={"description_width": label_width},
+    )
+
+
+def toggle_buttons(options, value, description: str = "", min_width: float = 80.0):
+    """Toggle buttons in the lessons' look, each wide enough for the longest label
+    (``options`` as ipywidgets takes them: labels, or ``(label, value)`` pairs)."""
+    labels = [item[0] if isinstance(item, tuple) else str(item) for item in options]
+    button = max([min_width, *(text_width(label) + 2 * BUTTON_PADDING_PX for label in labels)])
+    return widgets.ToggleButtons(
+        options=options,
+        value=value,
+        description=description,
+        style={"button_width": f"{np.ceil(button):.0f}px"},
     )

@@ -13,6 +13,7 @@ from numpy.typing import ArrayLike
 from .. import scene
 from ._layout import dropdown as _dropdown
 from ._layout import float_slider as _float_slider
+from ._layout import int_slider as _int_slider
 from ._layout import num
 
 AXIS_COLORS = (scene.COLORS["x"], scene.COLORS["y"], scene.COLORS["z"])
@@ -34,6 +35,19 @@ def float_slider(description: str, value: float, low: float, high: float, step=0
 
 def dropdown(description: str, options, value, width="300px"):
     return _dropdown(description, options, value, width, LABEL_WIDTH)
+
+
+def tiny(x: float) -> str:
+    """A small non-negative error for reading: '0', '3&times;10<sup>-16</sup>' (no raw float)."""
+    x = float(x)
+    if x == 0.0:
+        return "0"
+    mantissa, exponent = f"{x:.0e}".split("e")
+    return f"{mantissa}&times;10<sup>{int(exponent)}</sup>"
+
+
+def int_slider(description: str, value: int, low: int, high: int, width="300px"):
+    return _int_slider(description, value, low, high, width, LABEL_WIDTH)
 
 
 def matrix_html(matrix: ArrayLike, colored: bool = True, digits: int = 3) -> str:

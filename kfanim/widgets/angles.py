@@ -14,7 +14,16 @@ from numpy.typing import ArrayLike
 
 from .. import rotations, scene
 from ..mesh import Mesh
-from ._scene_controls import GREEK, degree_slider, dropdown, matrix_html, num
+from ._layout import toggle_buttons
+from ._scene_controls import (
+    GREEK,
+    degree_slider,
+    dropdown,
+    int_slider,
+    matrix_html,
+    num,
+    tiny,
+)
 from ._scene_frame import SceneExplorer
 
 __all__ = ["AnglesExplorer", "angles_explorer", "FixedEulerExplorer", "fixed_euler_explorer"]
@@ -59,22 +68,12 @@ class AnglesExplorer(SceneExplorer):
         angles = np.asarray(angles, dtype=float)
         names = _angle_names(order, convention)
         self.controls["order"] = dropdown("order", list(rotations.AXIS_ORDERS), order)
-        self.controls["convention"] = widgets.ToggleButtons(
-            options=[("fixed (world axes)", "fixed"), ("Euler (own axes)", "euler")],
-            value=convention,
-            style={"button_width": "140px"},
+        self.controls["convention"] = toggle_buttons(
+            [("fixed (world axes)", "fixed"), ("Euler (own axes)", "euler")], convention
         )
         for k in range(3):
             self.controls[f"angle{k}"] = degree_slider(names[k], angles[k])
-        self.controls["step"] = widgets.IntSlider(
-            value=int(step),
-            min=0,
-            max=3,
-            description="rotations",
-            continuous_update=True,
-            layout=widgets.Layout(width="300px"),
-            style={"description_width": "90px"},
-        )
+        self.controls["step"] = int_slider("rotations", step, 0, 3)
         self._watch("order", "convention", "angle0", "angle1", "angle2", "step")
         self._build_scene()
         self.readout = widgets.HTML()
@@ -190,8 +189,10 @@ class FixedEulerExplorer(SceneExplorer):
         v.look_at(position=(2.2, 1.4, 2.6))
         v.link_views()
         self.readout = widgets.HTML()
-        controls = [self.controls[n] for n in ("order", "angle0", "angle1", "angle2")]
-        self._lay_out(self.viewer.widget, controls, self.readout)
+        # the order beside the three angles in one column: they wrap as one block, never
+        # leaving one angle alone on a row
+        angles = tuple(self.controls[f"angle{k}"] for k in range(3))
+        self._lay_out(self.viewer.widget, [self.controls["order"], angles], self.readout)
         self.update()
 
     def matrices(self) -> tuple[np.ndarray, np.ndarray]:
@@ -220,7 +221,9 @@ class FixedEulerExplorer(SceneExplorer):
             f"<div style='font-size:13px'>left: fixed angles {order} ({GREEK[0]}, {GREEK[1]}, "
             f"{GREEK[2]}); right: Euler angles {order[::-1]} ({GREEK[2]}, {GREEK[1]}, "
             f"{GREEK[0]}). Both are R = {_formula(order, 'fixed')}."
-            f"<br>largest difference of the two matrices: {difference:.1e}</div>"
+            f"<br>largest difference of the two matrices: {tiny(difference)}"
+            + (" (rounding)" if difference else "")
+            + "</div>"
         )
 
 

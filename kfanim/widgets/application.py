@@ -586,7 +586,13 @@ class KeyPressExplorer(FramePlayer, Explorer):
     object's own axes), ``t`` its position. ArrowRight / ArrowLeft step to the next / previous
     key frame; a/d yaw, w/s pitch, q/e roll by ``step_degrees``; r resets. ``on_key(event)``
     takes the ipyevents event dict, e.g. ``{"type": "keydown", "key": "ArrowRight"}``.
+
+    Two views: the whole flight (the render model drawn ``OVERVIEW_SCALE`` times its size about
+    its position, so it can be read at that distance) and a close-up that follows the object.
+    Dragging turns either view, the wheel zooms, a double click puts the view back.
     """
+
+    OVERVIEW_SCALE = 3.0
 
     def __init__(
         self, transform: Callable, mesh=None, animation=None, step_degrees=10.0, size=(640, 320)
@@ -607,36 +613,63 @@ class KeyPressExplorer(FramePlayer, Explorer):
         self.last_action = ""
         self._syncing = False
         # The image backend: the picture is a DOM element that takes focus and key presses.
-        # Two views of one render model: the whole flight, and a close-up that follows it.
+        # Two views: the whole flight shows the render model drawn OVERVIEW_SCALE times its size
+        # about its own position (at true size a 1-unit airplane on a 6-unit path is a 20-pixel
+        # speck); the close-up, which follows the object, shows the render model itself.
         self.viewer = scene.Viewer(size=size, shape=(1, 2), backend_name="image")
         self.viewer.subplot(0)
-        self.render_model = self.viewer.add_mesh(self.original)
+        self.render_model = scene.polydata(self.original)
+        self.overview_model = self.viewer.add_mesh(self.original)
         times = np.linspace(0.0, max(self.animation.duration, 1e-9), 200)
         self.viewer.add_path(np.asarray(self.animation.pose(times))[:, :3, 3], width=2.0)
-        self.viewer.add_title("the whole flight", font_size=9)
+        self.viewer.add_title(f"the whole flight (airplane {self.OVERVIEW_SCALE:g}x)", font_size=9)
         self._frame_overview(times)
         self.viewer.subplot(1)
         self.viewer.add_mesh(self.render_model)
         self.axes = self.viewer.add_object_axes(length=0.6 * self.original.radius)
         self.viewer.add_title("close-up: the columns of R", font_size=9)
+        # Where a double click puts the close-up camera back: the follow camera at the
+        # object's current position, unzoomed (kept up to date by _follow).
+        self._closeup_home = self.viewer.plotter.renderers[1].camera.copy()
+        self._followed: np.ndarray | None = None
         self.viewer.subplot(0)
         self._build_widgets()
         self.update()
         self.show_info("Point at the picture, then press keys (see the table).")
 
     def _frame_overview(self, times: np.ndarray) -> None:
-        from ..render import frame_motion
+        """Fit the whole-flight camera tightly to what it shows: the airplane as drawn there
+        (``OVERVIEW_SCALE`` times its size) at every one of ``times``, vertex by vertex (the
+        posed bounding boxes of ``frame_motion`` leave a wide empty border around a path)."""
+        from ..render import camera_for
 
+        poses = np.asarray(self.animation.pose(times))
+        drawn = self.original.vertices * self.OVERVIEW_SCALE
+        points = np.einsum("fij,vj->fvi", poses[:, :3, :3], drawn) + poses[:, None, :3, 3]
         width, height = self.viewer.size
-        frame_motion(self.viewer, self.animation, self.original, times, aspect=width / 2 / height,
-                     all_views=False)  # fmt: skip
+        position, focus = camera_for(points.reshape(-1, 3), aspect=width / 2 / height,
+                                     margin=1.04)  # fmt: skip
+        self.viewer.look_at(position=position, focus=focus, up=(0.0, 1.0, 0.0), all_views=False)
 
     def _follow(self, t: np.ndarray) -> None:
-        """Put the close-up camera at a fixed offset from the object's position ``t``."""
+        """Keep the close-up camera on the object at ``t``: it moves along with the object, so
+        a turn or a zoom of the close-up stays; its saved camera (double click) is the follow
+        camera at ``t``, unzoomed."""
         from ..render import follow_camera
 
-        follow_camera(self.viewer.plotter.renderers[1].camera, t, self.original.radius)
-        self.viewer.plotter.renderers[1].reset_camera_clipping_range()
+        view = self.viewer.plotter.renderers[1]
+        camera = view.camera
+        t = np.asarray(t, dtype=float)
+        if self._followed is None:
+            follow_camera(camera, t, self.original.radius)
+        else:
+            shift = t - self._followed
+            camera.focal_point = tuple(np.asarray(camera.focal_point) + shift)
+            camera.position = tuple(np.asarray(camera.position) + shift)
+        self._followed = t.copy()
+        follow_camera(self._closeup_home, t, self.original.radius)
+        self.viewer.save_view(1, self._closeup_home)
+        view.reset_camera_clipping_range()
 
     def _build_widgets(self) -> None:
         from ipyevents import Event
@@ -693,6 +726,7 @@ class KeyPressExplorer(FramePlayer, Explorer):
                 f"{self.original.vertices.shape}"
             )
         self.viewer.set_points(self.render_model, points)
+        self.viewer.set_points(self.overview_model, t + self.OVERVIEW_SCALE * (points - t))
         self.axes.update(R, t)
         self._follow(t)
         self.viewer.plotter.renderers[0].reset_camera_clipping_range()

@@ -217,7 +217,7 @@ class AvarsExplorer(FigureExplorer):
         time = float_slider("time t (s)", self.t, self.start, self.end, step, width="420px")
         frames = int(round((self.end - self.start) * self.fps))
         play = widgets.Play(
-            value=int(round((self.t - self.start) * self.fps)),
+            value=self.frame_of(self.t),
             min=0,
             max=frames,
             step=1,
@@ -237,14 +237,29 @@ class AvarsExplorer(FigureExplorer):
         return arrange([play, time, method], self.readout)
 
     # -- callbacks --------------------------------------------------------------------------
+    def frame_of(self, t: float) -> int:
+        """The Play button's frame for time ``t`` (frame k shows ``start + k / fps``)."""
+        return int(round((float(t) - self.start) * self.fps))
+
+    def _sync_controls(self) -> None:
+        """The time slider, the Play button and the chooser from the state."""
+        self._show_on("t", self.t)
+        self._show_on("play", self.frame_of(self.t))
+        self._show_on("interpolation", self.interpolation)
+
     @callback
     def _on_time(self, change) -> None:
         self.t = float(change["new"])
+        # Play counts on from its own value: keep it at the slider's time, so Play continues
+        # from where the student scrubbed (not from where it was paused)
+        self._show_on("play", self.frame_of(self.t))
         self.update()
 
     @callback
     def _on_play(self, change) -> None:
-        self.controls["t"].value = self.start + int(change["new"]) / self.fps
+        t = self.start + int(change["new"]) / self.fps
+        if self.frame_of(self.t) != int(change["new"]):  # else: the slider's own time
+            self.controls["t"].value = min(t, self.end)
 
     @callback
     def _on_interpolation(self, change) -> None:

@@ -16,7 +16,7 @@ from ._base import guarded
 from ._drag import MouseDrag
 from ._figure import SAMPLES, callback, empty_line, key_dots, one_dimensional, ring
 from ._keys import KeyedExplorer, derivative_panels
-from ._layout import Grid, Panel, arrange, dropdown, float_slider, place
+from ._layout import Grid, Panel, arrange, dropdown, factor, float_slider, num, place
 
 __all__ = ["CatmullRomExplorer", "catmull_rom_explorer"]
 
@@ -33,6 +33,7 @@ class CatmullRomExplorer(KeyedExplorer):
 
     figsize = (7.4, 5.0)
     _key_fields = (("time", "times"),)
+    _shown_attributes = (("tension", "tension"), ("continuity", "continuity"), ("bias", "bias"))
 
     def __init__(self, times, values, key: int = 2):
         super().__init__()
@@ -160,7 +161,7 @@ class CatmullRomExplorer(KeyedExplorer):
 
     @callback
     def _on_time(self, change) -> None:
-        self._apply(times=self._edited("times", change["new"]))
+        self._move_key(self.key, float(change["new"]), float(self.values[self.key]))
 
     @guarded
     def _on_uniform(self, button) -> None:
@@ -191,14 +192,14 @@ class CatmullRomExplorer(KeyedExplorer):
     def caption(self) -> str:
         times, values, k, curve = self.times, self.values, self.key, self.curve
         text = (
-            f"key {k} at t = {times[k]:.2f}:  $P'_{{{k}}}$ = ({values[k + 1]:.2f} - "
-            f"{values[k - 1]:.2f}) / ({times[k + 1]:.2f} - {times[k - 1]:.2f}) = "
-            f"{float(curves.catmull_rom_tangents(times, values)[k]):.3f}"
+            f"key {k} at t = {num(times[k], 2)}:  $P'_{{{k}}}$ = ({num(values[k + 1], 2)} - "
+            f"{factor(values[k - 1], 2)}) / ({num(times[k + 1], 2)} - "
+            f"{factor(times[k - 1], 2)}) = {num(curves.catmull_rom_tangents(times, values)[k])}"
         )
         if not self.tension == self.continuity == self.bias == 0.0:
             text += (
-                f"\nKochanek-Bartels tangents: in {float(curve.incoming_tangents[k]):.3f},"
-                f" out {float(curve.outgoing_tangents[k]):.3f}"
+                f"\nKochanek-Bartels tangents: in {num(curve.incoming_tangents[k])},"
+                f" out {num(curve.outgoing_tangents[k])}"
             )
         return text
 

@@ -16,7 +16,7 @@ from .. import rotations, scene
 from ..mesh import Mesh
 from ._base import guarded
 from ._key_pair import KeyPathsExplorer, euler_presets
-from ._scene_controls import degree_slider, num
+from ._scene_controls import LABEL_WIDTH, degree_slider, num
 from ._scene_frame import SAMPLES, SceneExplorer
 
 __all__ = [
@@ -31,6 +31,29 @@ _ROLE_NAMES = ("yaw", "pitch", "roll")
 NUDGE = np.radians(10.0)
 
 
+#: What the gauge's 0 and 1 mean: the same words under the gauge and in both lesson-08 readouts.
+LOCK_MEANING = "0&nbsp;=&nbsp;free, 1&nbsp;=&nbsp;locked"
+LOCK_SCALE = f"<div style='font-size:13px;margin-left:98px'>{LOCK_MEANING}</div>"
+
+
+def lock_closeness(angles: ArrayLike, order: str) -> float:
+    """Closeness to gimbal lock, 1 - sigma_min(J): 0 far from lock, 1 locked (core measure)."""
+    return 1.0 - float(rotations.gimbal_lock_measure(angles, order, kind="euler"))
+
+
+def lock_gauge() -> widgets.FloatProgress:
+    """The gauge of closeness to gimbal lock: empty = free, full = locked."""
+    return widgets.FloatProgress(
+        value=0.0,
+        min=0.0,
+        max=1.0,
+        description="gimbal lock",
+        bar_style="success",
+        layout=widgets.Layout(width="300px"),
+        style={"description_width": LABEL_WIDTH},
+    )
+
+
 def _ring_names(order: str) -> tuple[str, str, str]:
     """What the outer, middle and inner ring are called: yaw, pitch, roll for "yxz"."""
     return _ROLE_NAMES if order == "yxz" else ("outer", "middle", "inner")
@@ -40,8 +63,10 @@ class GimbalExplorer(SceneExplorer):
     """The mesh inside a gimbal rig of three nested rings (Euler angles, default yaw-pitch-roll
     ``"yxz"``: R = R_y(yaw) R_x(pitch) R_z(roll)).
 
-    A gauge shows how close the angles are to gimbal lock (``rotations.gimbal_lock_measure``:
-    the smallest singular value of the map from angle rates to angular velocity, 0 = locked),
+    A gauge shows how close the angles are to gimbal lock, ``1 - sigma_min(J)`` (0 = free,
+    1 = locked; ``sigma_min`` is ``rotations.gimbal_lock_measure``, the smallest singular value
+    of the map J from angle rates to angular velocity), the same scale as the readout of
+    ``EulerInterpolationExplorer``,
     the angle between the outer (yaw) and inner (roll) rotation axes, and how far apart the
     orientations are after turning yaw or roll by 10 degrees (0 at lock: the same motion).
     """
@@ -61,17 +86,9 @@ class GimbalExplorer(SceneExplorer):
         for k in range(3):
             self.controls[f"angle{k}"] = degree_slider(f"{labels[k]} ({order[k]})", angles[k])
         self._watch("angle0", "angle1", "angle2")
-        self.gauge = widgets.FloatProgress(
-            value=0.0,
-            min=0.0,
-            max=1.0,
-            description="lock",
-            bar_style="success",
-            layout=widgets.Layout(width="300px"),
-            style={"description_width": "90px"},
-        )
+        self.gauge = lock_gauge()
         self.controls["lock"] = widgets.Button(
-            description="pitch to 90\u00b0 (lock)", layout=widgets.Layout(width="200px")
+            description="pitch to 90\u00b0 (lock)", layout=widgets.Layout(width="220px")
         )
         self.controls["lock"].on_click(self._on_lock)
         v = self.viewer
@@ -81,7 +98,8 @@ class GimbalExplorer(SceneExplorer):
         v.look_at(position=(2.3, 1.55, 2.75))
         self.readout = widgets.HTML()
         angles = tuple(self.controls[f"angle{k}"] for k in range(3))
-        self._finish((*angles, self.gauge, self.controls["lock"], self.readout))
+        gauge = (self.gauge, widgets.HTML(LOCK_SCALE))
+        self._finish((*angles, *gauge, self.controls["lock"], self.readout))
         self.update()
 
     def angles(self) -> np.ndarray:
@@ -90,7 +108,7 @@ class GimbalExplorer(SceneExplorer):
     def measures(self) -> dict[str, float]:
         """Closeness to lock and the two measured signs of it (all from core functions)."""
         angles = self.angles()
-        free = float(rotations.gimbal_lock_measure(angles, self.order, kind="euler"))
+        closeness = lock_closeness(angles, self.order)
         axes = rotations.rotation_axes(angles, self.order, kind="euler")
         between = rotations.angle_between(axes[0], axes[2], undirected=True)
         outer = rotations.euler_angles(angles + [NUDGE, 0.0, 0.0], self.order)
@@ -103,8 +121,8 @@ class GimbalExplorer(SceneExplorer):
             for sign in (1.0, -1.0)
         ]
         return {
-            "measure": free,
-            "closeness": 1.0 - free,
+            "measure": 1.0 - closeness,
+            "closeness": closeness,
             "axes_angle": float(np.degrees(between)),
             "nudge_gap": float(np.degrees(min(gaps))),
         }
@@ -126,7 +144,8 @@ class GimbalExplorer(SceneExplorer):
         locked = m["measure"] < 1e-6
         self.readout.value = (
             f"<div style='font-size:13px;max-width:300px'>closeness to gimbal lock "
-            f"1 &minus; &sigma;<sub>min</sub>(J) = {num(m['closeness'])}"
+            f"1 &minus; &sigma;<sub>min</sub>(J) = {num(m['closeness'], 2)} "
+            f"({LOCK_MEANING})"
             f"<br>angle between the {names[0]} axis and the {names[2]} axis: "
             f"{num(m['axes_angle'], 1)}&deg;"
             f"<br>{names[0]} +10&deg; versus {names[2]} &plusmn;10&deg;: the orientations differ "
@@ -189,8 +208,8 @@ class EulerInterpolationExplorer(KeyPathsExplorer):
             f"({', '.join(num(a, 0) for a in np.degrees(start))})&deg; &rarr; "
             f"({', '.join(num(a, 0) for a in np.degrees(end))})&deg;; the two orientations are "
             f"{num(between, 1)}&deg; apart.<br>u = {num(u, 2)}: lerped angles "
-            f"({', '.join(num(a, 1) for a in lerped)})&deg;, gimbal-lock measure "
-            f"{num(rotations.gimbal_lock_measure(np.radians(lerped), self.order, 'euler'))}"
+            f"({', '.join(num(a, 1) for a in lerped)})&deg;, closeness to gimbal lock "
+            f"{num(lock_closeness(np.radians(lerped), self.order), 2)} ({LOCK_MEANING})"
             f"<br>turned in all: Euler-angle lerp {num(turned['euler-lerp'], 1)}&deg;, "
             f"slerp {num(turned['slerp'], 1)}&deg;</div>"
         )

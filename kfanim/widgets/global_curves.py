@@ -143,10 +143,15 @@ class PolynomialExplorer(FigureExplorer):
 
     def caption(self) -> str:
         error = float(np.max(np.abs(self.polynomial(self.grid) - runge_function(self.grid))))
-        return f"{self.count} keys, degree {self.count - 1}: max |P(x) - f(x)| = {error:.3f}"
+        return f"{self.count} keys, degree {self.count - 1}: max |P(x) - f(x)| = {num(error)}"
 
     def captions(self) -> list:
         return [(self.artists["label"], self.caption())]
+
+    def _sync_controls(self) -> None:
+        """The controls from the state (after a refused edit)."""
+        self._show_on("count", self.count)
+        self._show_on("spacing", self.spacing)
 
     @callback
     def _on_change(self, change) -> None:
@@ -286,10 +291,14 @@ class BezierExplorer(FigureExplorer):
         self.u = float(change["new"])
         self.update()
 
+    def _sync_controls(self) -> None:
+        """The u slider from the state (after a refused edit)."""
+        self._show_on("u", self.u)
+
     def caption(self) -> str:
         point = curves.de_casteljau(self.points, self.u)[-1][0]
         return (
-            f"u = {self.u:.2f}: P(u) = ({point[0]:.3f}, {point[1]:.3f})\n"
+            f"u = {num(self.u, 2)}: P(u) = ({num(point[0])}, {num(point[1])})\n"
             f"{self.curve.degree} levels of linear interpolation"
         )
 
@@ -381,7 +390,14 @@ class BSplineExplorer(FigureExplorer):
                 f"move (the curve is a Bezier curve); lower the degree"
             )
         knots = np.array(curves.BSpline(self.points, degree).knots)
-        knots[self.moved_index(degree)] = value
+        index = self.moved_index(degree)
+        low, high = float(knots[index - 1]), float(knots[index + 1])
+        if not low <= value <= high:
+            raise ValueError(
+                f"the inner knot must stay between its neighbours {num(low, 2)} and "
+                f"{num(high, 2)} (knots never decrease); got {num(value, 2)}"
+            )
+        knots[index] = value
         return knots
 
     # -- building ---------------------------------------------------------------------------
@@ -472,6 +488,13 @@ class BSplineExplorer(FigureExplorer):
         return arrange([(degree, mode, knot), self.readout])
 
     # -- state ------------------------------------------------------------------------------
+    def _sync_controls(self) -> None:
+        """The controls from the state (after a refused edit)."""
+        self._show_on("degree", self.degree)
+        self._show_on("mode", self.mode)
+        self._show_on("knot", self.knot_value)
+        self.controls["knot"].disabled = self.mode == "uniform"
+
     @callback
     def _on_change(self, change) -> None:
         degree = int(self.controls["degree"].value)

@@ -16,7 +16,17 @@ from ..plot import BASIS_COLORS, COLORS
 from ._drag import MouseDrag
 from ._figure import SAMPLES, callback, empty_line, key_dots, one_dimensional, ring, span_range
 from ._keys import KeyedExplorer, derivative_panels
-from ._layout import Grid, Panel, arrange, dropdown, float_slider, int_slider, num, place
+from ._layout import (
+    Grid,
+    Panel,
+    arrange,
+    dropdown,
+    float_slider,
+    int_slider,
+    num,
+    place,
+    signed_sum,
+)
 
 __all__ = ["HermiteExplorer", "hermite_explorer"]
 
@@ -37,6 +47,7 @@ class HermiteExplorer(KeyedExplorer):
 
     figsize = (7.8, 5.2)
     _key_fields = (("value", "values"), ("tangent", "tangents"))
+    _shown_attributes = (("scale", "scale"), ("segment", "segment"), ("u", "u"))
 
     def __init__(
         self, times, values, tangents, segment: int = 1, u: float = 0.4, tangent_scale: float = 1.0
@@ -284,8 +295,8 @@ class HermiteExplorer(KeyedExplorer):
         times, i, u = self.times, self.segment, self.u
         t = times[i] + u * (times[i + 1] - times[i])
         return (
-            f"segment {i}: t = {t:.2f} in [{times[i]:.2f}, {times[i + 1]:.2f}], "
-            f"u = {u:.2f}, P = {float(self.curve(t)):.3f}"
+            f"segment {i}: t = {num(t, 2)} in [{num(times[i], 2)}, {num(times[i + 1], 2)}], "
+            f"u = {num(u, 2)}, P = {num(self.curve(t))}"
         )
 
     def captions(self) -> list:
@@ -318,7 +329,7 @@ class HermiteExplorer(KeyedExplorer):
 
         names = ["P<sub>0</sub>", "hP'<sub>0</sub>", "P<sub>1</sub>", "hP'<sub>1</sub>"]
         terms = curves.hermite_basis(u) * self.segment_geometry()
-        sums = " + ".join(num(term) for term in terms)
+        sums = signed_sum(terms)
         left = table([[num(x) for x in row]])
         middle = table([[f"{int(x):d}" for x in r] for r in matrix])
         right = table([[f"{name} = {num(x)}"] for name, x in zip(names, column, strict=True)])

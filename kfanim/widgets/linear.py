@@ -12,7 +12,7 @@ from .. import curves, plot
 from .._validate import check_parameter
 from ..plot import COLORS
 from ._figure import SAMPLES, FigureExplorer, callback, empty_line, one_dimensional, planar
-from ._layout import Grid, Panel, arrange, float_slider, num, place
+from ._layout import Grid, Panel, arrange, factor, float_slider, num, place
 
 __all__ = ["LinearExplorer", "linear_explorer"]
 
@@ -112,6 +112,10 @@ class LinearExplorer(FigureExplorer):
         self.vel1.fit()
         self.vel2.fit(x=times)
 
+    def _sync_controls(self) -> None:
+        """The time slider from the state (after a refused edit)."""
+        self._show_on("t", self.t)
+
     @callback
     def _on_time(self, change) -> None:
         self.t = float(change["new"])
@@ -135,7 +139,7 @@ class LinearExplorer(FigureExplorer):
 
     def caption(self) -> str:
         index, u = self.line1.segment(self.t)
-        return f"t = {self.t:.2f}: segment {index}, u = {u:.2f}"
+        return f"t = {num(self.t, 2)}: segment {index}, u = {num(u, 2)}"
 
     def captions(self) -> list:
         return [(self.artists["label"], self.caption())]
@@ -151,7 +155,7 @@ class LinearExplorer(FigureExplorer):
             f"t<sub>{index + 1}</sub> = {num(times[index + 1], 2)}<br>"
             f"u = (t &minus; t<sub>{index}</sub>)/(t<sub>{index + 1}</sub> &minus; "
             f"t<sub>{index}</sub>) = {num(u)}<br>"
-            f"1D: (1&minus;u)&middot;{num(p0, 2)} + u&middot;{num(p1, 2)} = {num(value)}<br>"
+            f"1D: (1&minus;u)&middot;{factor(p0, 2)} + u&middot;{factor(p1, 2)} = {num(value)}<br>"
             f"2D: (1&minus;u)&middot;({num(q0[0], 2)}, {num(q0[1], 2)}) + "
             f"u&middot;({num(q1[0], 2)}, {num(q1[1], 2)}) = "
             f"({num(point[0])}, {num(point[1])})</div>"

@@ -4,6 +4,8 @@ polynomial, a Bezier curve and a B-spline changes.
 
 from __future__ import annotations
 
+import html
+
 import ipywidgets as widgets
 import numpy as np
 from numpy.typing import ArrayLike
@@ -27,6 +29,9 @@ class LocalGlobalExplorer(KeyedExplorer):
     the keys two before and two after the moved one, the B-spline only where the moved point's
     basis function is non-zero, the polynomial and the Bezier curve everywhere. Below: the
     velocities (dP/dt, or dy/du for the two parametric curves), before and after.
+
+    "Before" is the state before this edit of this key (``before``): choosing another key
+    makes the current curves the new "before", so a readout never reports another key's move.
     """
 
     figsize = (9.0, 4.5)
@@ -53,7 +58,8 @@ class LocalGlobalExplorer(KeyedExplorer):
         self.grid_t = np.linspace(self.times[0], self.times[-1], SAMPLES)
         self.grid_u = np.linspace(0.0, 1.0, SAMPLES)
         self._samples_t = plot.PiecewiseSamples(self.times, SAMPLES)
-        self.old = self.evaluate(self.original)
+        self.before = self.original.copy()  # the values before this edit of this key
+        self.old = self.evaluate(self.before)
         self.changes = dict.fromkeys(("catmull-rom", "polynomial", "bezier", "bspline"), "")
         self._reach_key = None
         self.readout = widgets.HTML()
@@ -137,8 +143,12 @@ class LocalGlobalExplorer(KeyedExplorer):
             ax, vel = placed[name], placed[f"{name} velocity"]
             parametric = name in ("bezier", "bspline")
             old = self.old[name]
-            ax.plot(old["x"], old["y"], color=COLORS["old"], linestyle="--", linewidth=1.2)
-            vel.plot(old["vx"], old["vy"], color=COLORS["old"], linestyle="--", linewidth=1.0)
+            (a[f"{name}_old"],) = ax.plot(
+                old["x"], old["y"], color=COLORS["old"], linestyle="--", linewidth=1.2
+            )
+            (a[f"{name}_old_velocity"],) = vel.plot(
+                old["vx"], old["vy"], color=COLORS["old"], linestyle="--", linewidth=1.0
+            )
             band = plot.axes_span(ax)
             line = empty_line(ax, color=COLORS["curve"], zorder=3)
             if parametric:
@@ -181,6 +191,20 @@ class LocalGlobalExplorer(KeyedExplorer):
         self._control("value", value, self._on_value)
         return arrange([key, value, reset], self.readout)
 
+    def _start_edit(self, before: np.ndarray) -> None:
+        """Make ``before`` the state the readout and the dashed curves compare with (the
+        curves drawn before this edit of this key); a full redraw follows."""
+        self.before = np.array(before, dtype=float)
+        self.old = self.evaluate(self.before)
+        self._reach_key = None  # fit the limits to the new "before" and now
+
+    @callback
+    def _on_key(self, change) -> None:
+        self.key = int(change["new"])
+        self._start_edit(self.values)
+        self._show_key()
+        self.update(full=True)
+
     @callback
     def _on_value(self, change) -> None:
         self.values = self._edited("values", change["new"])
@@ -189,8 +213,9 @@ class LocalGlobalExplorer(KeyedExplorer):
     @guarded
     def _on_reset(self, button) -> None:
         self.values = self.original.copy()
+        self._start_edit(self.original)
         self._show_key()
-        self.update()
+        self.update(full=True)
 
     def update(self, full: bool = False) -> None:
         """Evaluate the four curves, shade where they changed, redraw."""
@@ -199,6 +224,8 @@ class LocalGlobalExplorer(KeyedExplorer):
         scale = 1e-9 * (1.0 + float(np.max(np.abs(self.values))))
         for col, name in enumerate(("catmull-rom", "polynomial", "bezier", "bspline")):
             data, old = new[name], self.old[name]
+            a[f"{name}_old"].set_data(old["x"], old["y"])  # static: shown by a full redraw
+            a[f"{name}_old_velocity"].set_data(old["vx"], old["vy"])
             a[f"{name}_curve"].set_data(data["x"], data["y"])
             a[f"{name}_keys"].set_data(self.times, self.values)
             a[f"{name}_ring"].set_data([self.times[self.key]], [self.values[self.key]])
@@ -218,18 +245,29 @@ class LocalGlobalExplorer(KeyedExplorer):
             panel = a[f"{name}_velocity"]
             panel.set_data(data["vx"], data["vy"])
             ax = self.axes["curves"][col]
-            changed |= plot.fit_limits(ax, y=np.concatenate([data["y"], self.values]), shrink=0)
-            changed |= plot.fit_limits(panel.axes, y=data["vy"], shrink=0)
-        self.readout.value = (
-            f"<div style='font-family:monospace'>key {self.key} moved from "
-            f"{num(self.original[self.key], 2)} to {num(self.values[self.key], 2)}: "
-            + "; ".join(
-                f"{title.split(' (')[0]} {self.changes[name].replace('<', '&lt;')}"
-                for title, name in zip(self.TITLES, self.changes, strict=True)
+            drawn = np.concatenate([data["y"], old["y"], self.values, self.before])
+            changed |= plot.fit_limits(ax, y=drawn, shrink=0)
+            changed |= plot.fit_limits(
+                panel.axes, y=np.concatenate([data["vy"], old["vy"]]), shrink=0
             )
-            + "</div>"
+        self.readout.value = (
+            f"<div style='font-family:monospace'>{html.escape(self.report())}</div>"
         )
         self._draw(full or changed)
+
+    def report(self) -> str:
+        """The readout: how the chosen key moved since this edit began, and what changed."""
+        key, before, now = self.key, float(self.before[self.key]), float(self.values[self.key])
+        if np.array_equal(self.values, self.before):
+            return f"key {key} at {num(now, 2)}, not moved: no curve changed"
+        if before == now:
+            start = f"key {key} at {num(now, 2)}"  # another key moved (a script)
+        else:
+            start = f"key {key} moved from {num(before, 2)} to {num(now, 2)}"
+        return f"{start}: " + "; ".join(
+            f"{title.split(' (')[0]} {self.changes[name]}"
+            for title, name in zip(self.TITLES, self.NAMES, strict=True)
+        )
 
     def captions(self) -> list:
         return [
@@ -245,7 +283,7 @@ class LocalGlobalExplorer(KeyedExplorer):
             both = (self.old[name], now[name])
             plot.set_limits(
                 self.axes["curves"][col],
-                y=np.concatenate([r["y"] for r in both] + [self.values]),
+                y=np.concatenate([r["y"] for r in both] + [self.values, self.before]),
                 margin=0.22,
             )
             plot.set_limits(

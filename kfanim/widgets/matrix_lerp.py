@@ -35,6 +35,28 @@ def _lerp_presets() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     }
 
 
+#: Columns shorter than this have no direction to measure an angle from. A column of length L
+#: computed with rounding errors of about 1e-16 has its direction off by about 1e-16 / L
+#: radians, far below the 0.1 degree the readout shows for any L above this.
+ZERO_COLUMN = 1e-9
+PAIRS = ((0, 1), (1, 2), (2, 0))  # (a, b), (b, c), (c, a)
+
+
+def column_angles(report: rotations.Orthonormality, tol: float = ZERO_COLUMN) -> np.ndarray:
+    """The angles (degrees) between the columns (a, b), (b, c), (c, a); NaN where a column of
+    the pair has length below ``tol`` (the angle is undefined)."""
+    lengths = np.asarray(report.column_lengths, dtype=float)
+    angles = np.degrees(np.asarray(report.column_angles, dtype=float))
+    zero = lengths < tol
+    undefined = np.array([zero[..., i] | zero[..., j] for i, j in PAIRS])
+    return np.where(np.moveaxis(undefined, 0, -1), np.nan, angles)
+
+
+def angle_text(degrees: float) -> str:
+    """One angle of the readout: '62.4&deg;', or 'undefined' (a column of length 0)."""
+    return "undefined" if not np.isfinite(degrees) else f"{num(degrees, 1)}&deg;"
+
+
 def _as_rotation(key: ArrayLike) -> np.ndarray:
     return rotations.rigid(key).rotation
 
@@ -49,7 +71,8 @@ class MatrixLerpExplorer(KeyPairExplorer):
 
     PANELS = ("lerp", "cross", "svd")
     TITLES = ("lerp: not a rotation", "repaired: cross (lesson)", "repaired: SVD")
-    PLOT_GRID = Grid(1, 2, wspace=0.3, left=0.08, right=0.98, top=0.86, bottom=0.18)
+    # the legends sit right of their axes, never over the curves
+    PLOT_GRID = Grid(1, 2, wspace=0.62, left=0.075, right=0.835, top=0.87, bottom=0.2)
     PLOTS = {  # the 2D figure below the views
         "left": Panel((0, 0), "det and column lengths", xlabel="u"),
         "right": Panel((0, 1), "angles between columns (\u00b0)", xlabel="u"),
@@ -85,7 +108,7 @@ class MatrixLerpExplorer(KeyPairExplorer):
 
     def _build_figure(self) -> None:
         with plot.lesson_style():
-            self.figure = plot.new_figure(figsize=(5.6, 2.4), dpi=80)
+            self.figure = plot.new_figure(figsize=(7.4, 2.6), dpi=80)
             left, right = place(self.figure, self.PLOT_GRID, self.PLOTS).values()
         self.lines = {"det": left.plot([], [], color="#222222", label="det")[0]}
         for k, name in enumerate("abc"):
@@ -94,10 +117,11 @@ class MatrixLerpExplorer(KeyPairExplorer):
             self.lines[pair] = right.plot(
                 [], [], color=AXIS_COLORS[k], label=f"({pair[0]}, {pair[1]})"
             )[0]
-        left.set(xlim=(0, 1), ylim=(-0.05, 1.35))
-        right.set(xlim=(0, 1), ylim=(0, 215), yticks=(0, 45, 90, 135, 180))
-        left.legend(loc="upper center", ncols=4, handlelength=1.2, columnspacing=0.8)
-        right.legend(loc="upper center", ncols=3, handlelength=1.2, columnspacing=0.8)
+        left.set(xlim=(0, 1), ylim=(-0.08, 1.12), yticks=(0.0, 0.5, 1.0))
+        right.set(xlim=(0, 1), ylim=(-12, 192), yticks=(0, 45, 90, 135, 180))
+        outside = {"loc": "upper left", "bbox_to_anchor": (1.02, 1.0), "handlelength": 1.2}
+        left.legend(**outside)
+        right.legend(**outside)
         self.cursors = [ax.axvline(0.5, color=plot.COLORS["cursor"], lw=1) for ax in (left, right)]
         self.dots = {
             "left": left.plot([], [], "o", color="#444444", ms=4)[0],
@@ -117,7 +141,7 @@ class MatrixLerpExplorer(KeyPairExplorer):
         for k, name in enumerate("abc"):
             self.lines[name].set_data(u, report.column_lengths[:, k])
         for k, pair in enumerate(("ab", "bc", "ca")):
-            self.lines[pair].set_data(u, np.degrees(report.column_angles[:, k]))
+            self.lines[pair].set_data(u, column_angles(report)[:, k])
         self.blitter.full_redraw()
 
     def matrices(self) -> dict[str, np.ndarray | None]:
@@ -148,14 +172,22 @@ class MatrixLerpExplorer(KeyPairExplorer):
         for cursor in self.cursors:
             cursor.set_xdata([u, u])
         self.dots["left"].set_data([u] * 4, [report.determinant, *report.column_lengths])
-        self.dots["right"].set_data([u] * 3, np.degrees(report.column_angles))
+        angles = column_angles(report)  # NaN (not drawn) where undefined
+        self.dots["right"].set_data([u] * 3, angles)
         self.blitter.update()
         lengths = ", ".join(num(x) for x in report.column_lengths)
-        angles = ", ".join(num(x, 1) for x in np.degrees(report.column_angles))
+        angles = ", ".join(angle_text(x) for x in angles)
         self.readout.value = (
             f"<div style='font-size:13px'>u = {num(u, 2)}: (1 &minus; u) R1 + u R2 = "
             f"{matrix_html(found['lerp'])}<br>det = {num(report.determinant)}, "
-            f"|a|, |b|, |c| = {lengths}<br>angles (a, b), (b, c), (c, a) = {angles}&deg;</div>"
+            f"|a|, |b|, |c| = {lengths}<br>angles (a, b), (b, c), (c, a) = {angles}"
+            + (
+                "<br>an angle next to a column of length 0 is undefined: that column has no "
+                "direction."
+                if "undefined" in angles
+                else ""
+            )
+            + "</div>"
         )
         if self.repair_errors:
             self.show_error(next(iter(self.repair_errors.values())))

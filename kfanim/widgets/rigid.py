@@ -12,7 +12,15 @@ from numpy.typing import ArrayLike
 
 from .. import rotations, scene
 from ..mesh import Mesh
-from ._scene_controls import GREEK, degree_slider, float_slider, matrix_html, num, vector_html
+from ._scene_controls import (
+    GREEK,
+    degree_slider,
+    float_slider,
+    matrix_html,
+    num,
+    tiny,
+    vector_html,
+)
 from ._scene_frame import SceneExplorer
 
 __all__ = ["RigidTransformExplorer", "rigid_transform_explorer"]
@@ -93,8 +101,8 @@ class RigidTransformExplorer(SceneExplorer):
             "<div style='font-size:13px'>x &rarr; R x + t with R = R2 R1, t = R2 t1 + t2:"
             f"<br>R = {matrix_html(tr['R'])} t = {vector_html(tr['t'])}"
             f"<br>columns a, b, c = the object's new x, y, z axes (red, green, blue); "
-            f"||R<sup>T</sup>R &minus; I|| = {num(report.orthogonality_error, 6)}, "
-            f"det R = {num(report.determinant, 6)}: R2 R1 is a rotation, so the "
+            f"||R<sup>T</sup>R &minus; I|| = {tiny(report.orthogonality_error)}, "
+            f"det R = {num(report.determinant)}: R2 R1 is a rotation, so the "
             "combination is rigid.</div>"
         )
 

@@ -53,15 +53,15 @@ class InterpolationComparisonExplorer(KeyPathsExplorer):
     METHODS = tuple(ORIENTATION_METHODS.items())
     GHOSTS = False
     COLORS = ("#7f7f7f", "#d62728", "#2ca02c", "#1f77b4")
-    PLOT_GRID = Grid(left=0.08, right=0.64, bottom=0.2, top=0.88)  # the legend right of the axes
+    PLOT_GRID = Grid(left=0.09, right=0.6, bottom=0.2, top=0.88)  # the legend right of the axes
     PLOTS = {"speed": Panel((0, 0), "angular speed (\u00b0 per unit u)", xlabel="u")}
 
     def __init__(
-        self, start=None, end=None, order="yxz", u=0.5, mesh=None, size=(880, 250)
+        self, start=None, end=None, order="yxz", u=0.5, mesh=None, size=(840, 240)
     ) -> None:
         super().__init__(start, end, order, u, mesh, size, _comparison_presets())
         with plot.lesson_style():
-            self.figure = plot.new_figure(figsize=(7.0, 2.3), dpi=80)
+            self.figure = plot.new_figure(figsize=(6.3, 2.3), dpi=80)
             ax = place(self.figure, self.PLOT_GRID, self.PLOTS)["speed"]
         self.ax = ax
         self.lines = {
@@ -73,8 +73,9 @@ class InterpolationComparisonExplorer(KeyPathsExplorer):
         self.cursor = ax.axvline(0.5, color=plot.COLORS["cursor"], lw=1)
         self.blitter = plot.Blitter(self.figure, [self.cursor])
         self.readout = widgets.HTML()
-        controls = (self.controls["keys"], self.controls["u"], self.readout)
-        self._lay_out(self.viewer.widget, beside(self.figure.canvas, controls))
+        # 840 px wide in all: the scene, the two controls in a row, the plot beside its numbers
+        controls = [self.controls["keys"], self.controls["u"]]
+        self._lay_out(self.viewer.widget, controls, beside(self.figure.canvas, self.readout))
         self._set_keys()
         self.update()
 
@@ -90,7 +91,8 @@ class InterpolationComparisonExplorer(KeyPathsExplorer):
         for method, speed in speeds.items():
             self.lines[method].set_data(u, np.degrees(speed))
             top = max(top, float(np.degrees(speed).max()))
-        self.ax.set_ylim(0.0, 1.15 * top + 1.0)
+        top = 1.15 * top + 1.0
+        self.ax.set_ylim(-0.07 * top, top)  # the 0 of the y axis clear of the u axis's 0
         self.speed_table = speeds
         self.blitter.full_redraw()
 

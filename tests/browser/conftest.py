@@ -19,7 +19,8 @@ outputs, stderr tracebacks, ``.kfanim-error`` messages, broken widgets, a kernel
 ``wait_until_stable(locator)``, ``wait_until_changed(locator, before)``,
 ``screenshot_changes(before, after)``, ``kernel_eval(page, code)`` (ask the notebook's kernel,
 e.g. where an explorer draws a key), and ``canvas_pixels(locator)``, ``png_pixels(png)``,
-``pixel_mismatch(shown, expected)`` (compare what an ipympl canvas shows with the kernel's figure).
+``pixel_mismatch(shown, expected)`` (compare what a live canvas shows with the kernel's figure),
+``frames_drawn(locator)``.
 """
 
 from __future__ import annotations
@@ -467,13 +468,19 @@ def screenshot_changes(before: bytes, after: bytes) -> float:
     return float(np.mean(np.any(np.abs(first - second) > 8, axis=-1)))
 
 
-# ipympl draws its picture on the first <canvas> of the canvas div (the second one, on top, holds
-# the zoom rubberband and takes the mouse events). Its size is the figure's, times the page's
-# devicePixelRatio (1 in the ``page`` fixture).
-CANVAS_PNG_JS = """(div) => {
-    const canvas = div.querySelector('canvas');
+# Every live picture (figure or 3D scene) is a kfanim.canvas.FrameCanvas: one <canvas
+# class="kfanim-canvas"> drawn one pixel per pixel (devicePixelRatio is 1 in the ``page``
+# fixture), with the number of frames drawn in its ``data-frames`` attribute.
+FIGURE = ".kfanim-canvas"
+CANVAS_PNG_JS = """(node) => {
+    const canvas = node.matches('canvas') ? node : node.querySelector('canvas');
     return canvas ? canvas.toDataURL('image/png') : '';
 }"""
+
+
+def frames_drawn(locator) -> int:
+    """How many frames the page has drawn on a FrameCanvas (``locator``: its <canvas>)."""
+    return int(locator.get_attribute("data-frames") or 0)
 
 
 def png_pixels(png: bytes):
@@ -485,11 +492,11 @@ def png_pixels(png: bytes):
 
 
 def canvas_pixels(locator):
-    """The RGBA pixels an ipympl canvas shows, at the canvas' own resolution.
+    """The RGBA pixels a FrameCanvas shows, at the canvas' own resolution.
 
-    ``locator`` is the ``.jupyter-matplotlib-canvas-div`` of the figure. Unlike a screenshot,
-    this is the canvas' backing store: exactly the pixels ipympl composed from the frames the
-    kernel sent, with no scaling, so they can be compared with the kernel's Agg buffer.
+    ``locator`` is the ``.kfanim-canvas`` (or an element holding it). Unlike a screenshot, this
+    is the canvas' backing store: exactly the pixels composed from the frames the kernel sent,
+    with no scaling, so they can be compared with the kernel's Agg buffer.
     """
     import base64
 

@@ -4,10 +4,9 @@ A student moves the "value P" slider with the keyboard and drags a key with the 
 plot must change, the explorer's state must follow, and no cell may show an error.
 
 After each step, once the canvas has stopped changing, the pixels the browser shows must be the
-figure the kernel rendered. ipympl's browser side drops frames that arrive while the previous
-one is still loading; a fast, long drag makes sure some are, and with diff frames against the
-previous frame that left stale pieces of old curves on the canvas (kfanim.plot sends diffs
-against the last full frame instead, so the last frame of a burst repairs the picture).
+figure the kernel rendered: a fast, long drag sends many more pointer moves than the kernel can
+draw frames for, and every frame is a diff against what the page has, so a frame lost or drawn
+out of order would leave stale pieces of old curves on the canvas.
 """
 
 from __future__ import annotations
@@ -19,6 +18,7 @@ from pathlib import Path
 import pytest
 
 from .conftest import (
+    FIGURE,
     MARK,
     canvas_pixels,
     errors_on_page,
@@ -116,7 +116,7 @@ def test_hermite_explorer_follows_slider_and_mouse(page, jupyterlab, shots):
 
     explorer = page.locator(f".{MARK}")
     explorer.scroll_into_view_if_needed()
-    canvas = explorer.locator(".jupyter-matplotlib-canvas-div").first
+    canvas = explorer.locator(FIGURE).first
     canvas.wait_for()
     start = kernel_eval(page, STATE)
     first = wait_until_stable(canvas)

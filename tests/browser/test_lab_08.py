@@ -17,8 +17,10 @@ import pytest
 
 from .conftest import (
     MARK,
+    canvas_pixels,
     errors_on_page,
     find_explorer_source,
+    frames_drawn,
     kernel_eval,
     open_notebook,
     run_all_cells,
@@ -62,15 +64,14 @@ def reference_view(state: dict) -> np.ndarray:
     return np.asarray(Image.open(io.BytesIO(explorer.viewer.screenshot())).convert("RGB"))
 
 
-def far_pixels(png: bytes, reference: np.ndarray) -> float:
-    """Fraction of the view's pixels far (> 40 of 255) from the reference picture's."""
-    from PIL import Image
+def far_pixels(shown: np.ndarray, reference: np.ndarray) -> float:
+    """Fraction of the view's pixels far (> 40 of 255) from the reference picture's.
 
-    shown = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
-    height, width = reference.shape[:2]
-    assert shown.shape[0] >= height - 1 and shown.shape[1] >= width - 1, shown.shape
-    shown = shown[:height, :width]
-    reference = reference[: shown.shape[0], : shown.shape[1]]
+    ``shown`` is the canvas' own pixels (``canvas_pixels``): a screenshot of the element would
+    resample them when the page places it at a fractional position.
+    """
+    shown = shown[..., :3]
+    assert shown.shape == reference.shape, (shown.shape, reference.shape)
     difference = np.abs(shown.astype(int) - reference.astype(int)).max(axis=-1)
     return float(np.mean(difference > 40))
 
@@ -83,13 +84,14 @@ def test_pitch_slider_turns_the_3d_view(page, jupyterlab, shots):
 
     explorer = page.locator(f".{MARK}")
     explorer.scroll_into_view_if_needed()
-    view = explorer.locator("img.widget-image").first
+    view = explorer.locator(".kfanim-scene canvas").first
     view.wait_for()
     view.scroll_into_view_if_needed()
     slider = explorer.locator(".widget-slider", has_text=re.compile("pitch", re.IGNORECASE))
     handle = slider.first.locator(".noUi-handle")
     before = wait_until_stable(view)
-    source = view.get_attribute("src")
+    before_pixels = canvas_pixels(view)
+    frames = frames_drawn(view)
     pitch = float(handle.get_attribute("aria-valuenow"))
     start = kernel_eval(page, STATE)
     shots.take(explorer, "run-all")
@@ -100,18 +102,19 @@ def test_pitch_slider_turns_the_3d_view(page, jupyterlab, shots):
     wait_until_changed(view, before)
     page.wait_for_timeout(1500)  # the last of the queued renders; a kernel that died shows now
     after = wait_until_stable(view)
+    after_pixels = canvas_pixels(view)
     shots.take(explorer, "after-pitch")
     assert errors_on_page(page) == []
 
     state = kernel_eval(page, STATE)
     assert float(handle.get_attribute("aria-valuenow")) == pytest.approx(pitch + 40.0)
     assert np.degrees(state["angles"][1]) == pytest.approx(pitch + 40.0)
-    assert view.get_attribute("src") != source
+    assert frames_drawn(view) > frames
     assert screenshot_changes(before, after) > 0.01
     assert state["error"] is None
     if state["default_mesh"]:
         # The view shows the new pitch (not a stale or garbled render of the old one).
-        assert far_pixels(before, reference_view(start)) < 0.02
-        assert far_pixels(after, reference_view(state)) < 0.02
-        assert far_pixels(after, reference_view(start)) > 0.04
+        assert far_pixels(before_pixels, reference_view(start)) < 0.02
+        assert far_pixels(after_pixels, reference_view(state)) < 0.02
+        assert far_pixels(after_pixels, reference_view(start)) > 0.04
     shots.take(page, "final")

@@ -94,13 +94,104 @@ def test_studio_plays_and_scrubs_in_voila(voila, page, shots):
     studio.wait_for(timeout=180_000)
     view = studio.locator(".kfanim-scene").first
     view.wait_for()
-    page.wait_for_function(
-        "() => { const img = document.querySelector('.kfanim-studio .kfanim-scene');"
-        " return img && img.complete && img.naturalWidth > 0; }"
+    page.wait_for_function(  # the first frame of the 3D view is drawn
+        "() => { const c = document.querySelector('.kfanim-studio .kfanim-scene canvas');"
+        " return c && Number(c.dataset.frames) > 0; }"
     )
     start = wait_until_stable(view)
     shots.take(page, "opened")
     assert voila_errors(page, uncaught) == []
 
     play_pause_and_scrub(page, studio, view, start, shots, page, dx=150)
+    assert voila_errors(page, uncaught) == []
+
+
+PROGRESS_JS = """() => {
+    const bar = document.querySelector('.kfanim-studio .kfanim-render-progress .progress-bar');
+    return bar ? parseFloat(bar.style.width || bar.style.height || '0') : -1;
+}"""
+
+
+def clock_text(studio) -> str:
+    return studio.get_by_text("fps)").inner_text()
+
+
+def gif_delays_in_link(page, name: str) -> list[int]:
+    """The per-frame delays (ms) of the GIF the page offers, read by Pillow; every 30th frame
+    must look like a real scene (the render ran beside the live view's OpenGL context)."""
+    import base64
+    import io
+
+    from PIL import Image
+
+    href = page.locator(f'a.kfanim-download[download="{name}"]').get_attribute("href")
+    data = base64.b64decode(href.split(",", 1)[1])
+    durations = []
+    with Image.open(io.BytesIO(data)) as image:
+        for index in range(image.n_frames):
+            image.seek(index)
+            durations.append(image.info["duration"])
+            if index % 30 == 0:
+                frame = io.BytesIO()
+                image.convert("RGB").save(frame, format="png")
+                assert looks_rendered(frame.getvalue()), f"frame {index} of the GIF"
+    return durations
+
+
+def test_the_studio_stays_live_while_it_renders_a_gif(voila, page, shots):
+    """Render starts a background render: a slider step shows up at once (the kernel's clock
+    and the 3D view follow in well under a second), Cancel stops it and offers no file; a
+    render left to finish offers a GIF whose frame delays average 1/fps."""
+    uncaught: list[str] = []
+    page.on("pageerror", lambda error: uncaught.append(str(error)))
+    page.goto(voila.url("/"))
+    studio = page.locator(".kfanim-studio")
+    studio.wait_for(timeout=180_000)
+    view = studio.locator(".kfanim-scene").first
+    wait_until_stable(view)
+    render = studio.get_by_role("button", name="Render")
+    cancel = studio.locator(".kfanim-render-cancel")
+    assert not cancel.is_visible()
+    render.click()
+    page.wait_for_function(f"() => ({PROGRESS_JS})() > 0")
+    assert cancel.is_visible() and render.is_disabled()
+    shots.take(page, "rendering")
+
+    handle = studio.locator(".widget-slider .noUi-handle").first
+    latencies = []
+    for _ in range(4):
+        before, picture = clock_text(studio), view.screenshot()
+        handle.focus()
+        start = time.monotonic()
+        page.keyboard.press("ArrowRight")
+        page.wait_for_function(
+            "(before) => [...document.querySelectorAll('.kfanim-studio .widget-html')]"
+            ".some(n => n.textContent.includes('fps)') && !n.textContent.includes(before))",
+            arg=before.split(" of ")[0],
+            timeout=10_000,
+        )
+        latencies.append(time.monotonic() - start)
+        assert looks_rendered(wait_until_changed(view, picture, timeout=5))
+        assert 0 < page.evaluate(PROGRESS_JS) < 100, "the render ended before the test"
+    print(f"slider step during the render -> kernel's clock: {[round(t, 3) for t in latencies]} s")
+    assert max(latencies) < 1.0, latencies
+    assert clock_text(studio).startswith("t = 0.13 s")  # 4 frames at 30 fps
+    shots.take(page, "scrubbed-while-rendering")
+
+    start = time.monotonic()
+    cancel.click()
+    studio.get_by_text("render cancelled: no file was written").wait_for(timeout=10_000)
+    print(f"cancel -> message: {time.monotonic() - start:.2f} s")
+    assert time.monotonic() - start < 3.0
+    assert page.locator('a.kfanim-download[download$=".gif"]').count() == 0
+    assert not render.is_disabled() and not cancel.is_visible()
+    shots.take(page, "cancelled")
+
+    render.click()
+    link = page.locator('a.kfanim-download[download="loop-the-loop.gif"]')
+    link.wait_for(timeout=120_000)
+    shots.take(page, "rendered")
+    delays = gif_delays_in_link(page, "loop-the-loop.gif")
+    assert len(delays) == 180 and sum(delays) == 6000  # 6 s at 30 fps, exactly
+    assert set(delays) == {30, 40}
     assert voila_errors(page, uncaught) == []

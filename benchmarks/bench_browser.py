@@ -1,0 +1,574 @@
+"""What a student feels in a real browser: every explorer in JupyterLab, driven by chromium.
+
+One JupyterLab serves the lessons, one headless chromium (Playwright, the harness of
+``tests/browser/conftest.py``) opens each notebook once, runs all its cells, and for each
+explorer measures, from the page's own clock (``performance.now()``):
+
+- **slider step**: a slider handle has the focus, ArrowRight/ArrowLeft is pressed; the time from
+  just before the key press to the first new picture drawn in that explorer. Steps that leave the
+  slider where it was (at an end) are not counted; a step with no picture within a second counts
+  as a second and as missed. Targets: median <= 50 ms, p90 <= 100 ms.
+- **drags**, 3 s of pointer moves generated in the page, one per animation frame (as Chromium
+  delivers a real mouse's moves; a driver round trip per move would be slower than the page):
+  (a) a slider handle, (b) in lessons 02-04 a key or control point on the figure, (c) in the 3D
+  views a drag-to-turn on the scene. Pictures per second drawn during the drag (targets: 30 for
+  2D, 20 for 3D) and the lag, from the release to the last picture.
+
+A "picture" is a frame drawn on the explorer's ``kfanim.canvas.FrameCanvas`` (its window event
+``kfanim-frame``). To compare with an older checkout, set ``KFANIM_BENCH_ROOT`` to its folder:
+its notebooks are served and it comes first on the kernel's ``PYTHONPATH``; its pictures are
+then found as they were drawn there (an ipympl canvas: ``drawImage`` calls on it; an
+``ipywidgets.Image``: ``load`` events of the ``<img>``). Draws less than 2 ms apart count as one
+picture. This is a benchmark, not a test: targets not met are reported in the table.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib.util
+import math
+import os
+import re
+import statistics
+import sys
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import ClassVar
+
+REPO = Path(__file__).resolve().parents[1]
+ROOT_ENV = "KFANIM_BENCH_ROOT"  # another checkout to measure (its notebooks and its kfanim)
+
+STEP_MEDIAN_MS = 50.0
+STEP_P90_MS = 100.0
+FPS_2D = 30.0
+FPS_3D = 20.0
+STEP_TIMEOUT_MS = 1000.0
+STEP_SPACING_MS = 300.0
+SAME_PICTURE_MS = 2.0  # draws closer than this are one picture (a display cannot tell them apart)
+
+
+def percentile(values, fraction: float) -> float:
+    """Nearest-rank percentile: the smallest value with at least ``fraction`` of them at or
+    below it (p90 of 20 values is the 18th smallest)."""
+    ordered = sorted(values)
+    if not ordered:
+        return math.nan
+    rank = max(1, math.ceil(fraction * len(ordered)))
+    return ordered[rank - 1]
+
+
+def pictures(times, gap_ms: float = SAME_PICTURE_MS) -> list[float]:
+    """Draw times (ms) merged into pictures: a draw within ``gap_ms`` of the previous one is the
+    same picture."""
+    merged: list[float] = []
+    for t in sorted(times):
+        if not merged or t - merged[-1] >= gap_ms:
+            merged.append(t)
+    return merged
+
+
+@dataclass
+class StepLatency:
+    """Slider step -> new picture, in one explorer."""
+
+    name: str
+    times_ms: list[float]
+    missed: int = 0
+    picture: str = "canvas"  # what drew it: canvas (FrameCanvas), ipympl, image
+    HEADER: ClassVar[tuple[str, ...]] = (
+        "browser: slider step",
+        "picture",
+        "steps",
+        "median ms",
+        "p90 ms",
+        "missed",
+        "target",
+    )
+
+    @property
+    def median_ms(self) -> float:
+        return statistics.median(self.times_ms) if self.times_ms else math.nan
+
+    @property
+    def p90_ms(self) -> float:
+        return percentile(self.times_ms, 0.9)
+
+    @property
+    def met(self) -> bool:
+        return (
+            bool(self.times_ms) and self.median_ms <= STEP_MEDIAN_MS and self.p90_ms <= STEP_P90_MS
+        )
+
+    def cells(self) -> list[str]:
+        return [
+            self.name,
+            self.picture,
+            str(len(self.times_ms)),
+            f"{self.median_ms:.0f}",
+            f"{self.p90_ms:.0f}",
+            str(self.missed),
+            f"<= {STEP_MEDIAN_MS:g} / {STEP_P90_MS:g} ms",
+        ]
+
+
+@dataclass
+class DragRate:
+    """Pictures per second drawn during a continuous mouse drag, and the lag after it."""
+
+    name: str
+    frames: int  # pictures drawn while the mouse was down
+    seconds: float  # how long it was down
+    lag_ms: float  # mouse release -> last picture (0 if none came after)
+    target_fps: float
+    moves: int = 0
+    picture: str = "canvas"
+    HEADER: ClassVar[tuple[str, ...]] = (
+        "browser: drag",
+        "picture",
+        "moves",
+        "pictures",
+        "per s",
+        "lag ms",
+        "target",
+    )
+
+    @property
+    def fps(self) -> float:
+        return self.frames / self.seconds if self.seconds > 0 else 0.0
+
+    @property
+    def met(self) -> bool:
+        return self.fps >= self.target_fps
+
+    def cells(self) -> list[str]:
+        return [
+            self.name,
+            self.picture,
+            str(self.moves),
+            str(self.frames),
+            f"{self.fps:.1f}",
+            f"{self.lag_ms:.0f}",
+            f">= {self.target_fps:g} /s",
+        ]
+
+
+def drag_rate(
+    name: str, draws, start_ms: float, end_ms: float, target_fps: float, moves: int, picture: str
+) -> DragRate:
+    """The row of a drag from the page's draw times: pictures while the mouse was down, and the
+    lag from the release to the last picture after it."""
+    merged = pictures(draws)
+    during = [t for t in merged if start_ms <= t <= end_ms]
+    after = [t for t in merged if t > end_ms]
+    lag = max(after) - end_ms if after else 0.0
+    return DragRate(
+        name, len(during), (end_ms - start_ms) / 1000.0, lag, target_fps, moves, picture
+    )
+
+
+# -- the cases ------------------------------------------------------------------------------
+@dataclass
+class Case:
+    """One explorer: its notebook, its class, and what to drag."""
+
+    name: str
+    notebook: str
+    cls: str
+    slider: str = ""  # the label of the slider to step and drag ("" for the first one)
+    key: bool = False  # drag a key (or control point) on the figure
+    scene: bool = False  # drag-to-turn on the 3D view
+    avoid: str = ""  # not a slider with this label (a few positions only, nothing to drag)
+    setup: str = ""  # kernel code run first (``_e`` is the explorer)
+
+
+CASES = [
+    Case("01 avars", "01_keyframes_and_avars", "AvarsExplorer", "time t"),
+    Case("02 linear", "02_linear_and_hermite", "LinearExplorer", "time t"),
+    Case("02 hermite", "02_linear_and_hermite", "HermiteExplorer", "value P", key=True),
+    Case("03 catmull-rom", "03_catmull_rom", "CatmullRomExplorer", "tension", key=True),
+    Case("04 bezier", "04_global_methods", "BezierExplorer", "u", key=True),
+    Case(
+        "04 bspline",
+        "04_global_methods",
+        "BSplineExplorer",
+        "inner knot",
+        key=True,
+        setup='_e.controls["mode"].value = "moved"',
+    ),  # fmt: skip
+    Case("04 local-global", "04_global_methods", "LocalGlobalExplorer", "its value"),
+    Case("05 rigid", "05_rotation_matrices", "RigidTransformExplorer", scene=True),
+    Case("06 matrix-lerp", "06_matrix_interpolation", "MatrixLerpExplorer", "u", scene=True),
+    Case(
+        "07 angles", "07_fixed_and_euler_angles", "AnglesExplorer", scene=True, avoid="rotations"
+    ),  # fmt: skip
+    Case("08 gimbal", "08_gimbal_lock", "GimbalExplorer", scene=True),
+    Case(
+        "09 slerp comparison",
+        "09_quaternions_and_slerp",
+        "InterpolationComparisonExplorer",
+        "u",
+        scene=True,
+    ),  # fmt: skip
+    Case("10 keypress", "10_application", "KeyPressExplorer", scene=True),
+]
+
+# -- the page side --------------------------------------------------------------------------
+# Installed before any page script runs: every picture drawn inside the explorer under test (the
+# element with the harness' MARK class) is logged as [time, "2d" | "3d", what drew it].
+HOOKS_JS = """
+(() => {
+    const MARK = '.%(mark)s';
+    window.kfBench = [];
+    const inMark = (node) => {
+        const mark = document.querySelector(MARK);
+        return Boolean(mark && node && mark.contains(node));
+    };
+    window.addEventListener('kfanim-frame', (event) => {
+        const canvas = event.detail && event.detail.canvas;
+        if (inMark(canvas)) {
+            const kind = canvas.closest('.kfanim-scene') ? '3d' : '2d';
+            window.kfBench.push([performance.now(), kind, 'canvas']);
+        }
+    });
+    const drawImage = CanvasRenderingContext2D.prototype.drawImage;
+    CanvasRenderingContext2D.prototype.drawImage = function (...args) {
+        const canvas = this.canvas;
+        if (canvas && canvas.isConnected && !canvas.classList.contains('kfanim-canvas')
+            && inMark(canvas)) {
+            window.kfBench.push([performance.now(), '2d', 'ipympl']);
+        }
+        return drawImage.apply(this, args);
+    };
+    document.addEventListener('load', (event) => {
+        const node = event.target;
+        if (node && node.tagName === 'IMG' && node.classList.contains('widget-image')
+            && inMark(node)) {
+            window.kfBench.push([performance.now(), '3d', 'image']);
+        }
+    }, true);
+})();
+"""
+
+# Kernel side: where the explorer under test draws its keys (or control points), as fractions
+# of the figure from the top left.
+KEYS = """
+import json as _json
+_e = _kfanim_under_test
+_fig = _e.figure
+_ax = _e.axes["curve"] if "curve" in _e.axes else _e.axes["curves"][0]  # local-global: 4 panels
+_xy = _e.points if hasattr(_e, "points") else list(zip(_e.times, _e.values))
+_px = _ax.transData.transform([[float(a), float(b)] for a, b in _xy])
+print(_json.dumps([[x / _fig.bbox.width, 1.0 - y / _fig.bbox.height] for x, y in _px]))
+"""
+SHUT_DOWN_JS = """async () => {
+    await window.jupyterapp.shell.currentWidget.sessionContext.shutdown();
+}"""
+UNMARK = """
+_kfanim_under_test.view.remove_class("{mark}")
+print(1)
+"""
+
+
+def _harness():
+    """tests/browser/conftest.py, the real-browser harness the browser tests use."""
+    path = REPO / "tests" / "browser" / "conftest.py"
+    spec = importlib.util.spec_from_file_location("kfanim_browser_harness", path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # its dataclasses look their module up there
+    spec.loader.exec_module(module)
+    return module
+
+
+def _draws(page, since: float, kind: str | None = None) -> list[tuple[float, str]]:
+    log = page.evaluate("(since) => window.kfBench.filter(entry => entry[0] > since)", since)
+    return [(t, what) for t, k, what in log if kind is None or k == kind]
+
+
+def _now(page) -> float:
+    return page.evaluate("performance.now()")
+
+
+def _slider(explorer, case: Case):
+    """The case's slider (its ``.widget-slider``)."""
+    sliders = explorer.locator(".widget-slider")
+    if case.slider:
+        label = re.compile("^" + re.escape(case.slider))  # "time t" is "time t (s)" in 01
+        sliders = sliders.filter(has=explorer.page.locator(".widget-label", has_text=label))
+    if case.avoid:
+        sliders = sliders.filter(has_not_text=case.avoid)
+    return sliders.first
+
+
+# Where a slider is: aria-valuenow is rounded to 1 decimal, the readout is not.
+POSITION_JS = """(slider) => [
+    slider.querySelector('.noUi-handle').getAttribute('aria-valuenow'),
+    (slider.querySelector('.widget-readout') || {}).textContent,
+]"""
+
+
+def _slider_steps(page, case: Case, slider, steps: int) -> StepLatency:
+    handle = slider.locator(".noUi-handle")
+    handle.scroll_into_view_if_needed()
+    handle.focus()
+    times, missed, kinds = [], 0, set()
+    direction = "ArrowRight"
+    tries = 0
+    while len(times) < steps and tries < 2 * steps + 4:
+        tries += 1
+        before = slider.evaluate(POSITION_JS)
+        start = _now(page)
+        page.keyboard.press(direction)
+        try:
+            page.wait_for_function(
+                "(since) => window.kfBench.some(entry => entry[0] > since)",
+                arg=start,
+                timeout=STEP_TIMEOUT_MS,
+            )
+        except Exception:  # noqa: BLE001 - no picture within the timeout: a miss (if it moved)
+            pass
+        moved = slider.evaluate(POSITION_JS) != before
+        if not moved:  # at the end of the slider: turn round, not a step
+            direction = "ArrowLeft" if direction == "ArrowRight" else "ArrowRight"
+        draws = _draws(page, start)
+        if moved:
+            if draws:
+                times.append(draws[0][0] - start)
+                kinds.add(draws[0][1])
+            else:
+                times.append(STEP_TIMEOUT_MS)
+                missed += 1
+            direction = "ArrowLeft" if direction == "ArrowRight" else "ArrowRight"
+        rest = STEP_SPACING_MS - (_now(page) - start)
+        if rest > 0:
+            page.wait_for_timeout(rest)
+    return StepLatency(case.name, times, missed, "/".join(sorted(kinds)) or "none")
+
+
+# A mouse drag generated in the page, one move per animation frame (as Chromium delivers a real
+# mouse's moves): press at (px, py), move along (cx + dx sin, cy + dy sin) of the time, release.
+# Each event is sent as a pointer event and as its mouse event (the explorers of older
+# checkouts listen to mouse events), all to the element pressed (as a captured pointer).
+DRAG_JS = """async ([px, py, cx, cy, dx, dy, period, duration]) => {
+    const target = document.elementFromPoint(px, py);
+    const fire = (kind, x, y, buttons) => {
+        const common = {
+            clientX: x, clientY: y, bubbles: true, cancelable: true, composed: true,
+            button: 0, buttons, view: window,
+        };
+        target.dispatchEvent(new PointerEvent('pointer' + kind, {
+            ...common, pointerId: 1, pointerType: 'mouse', isPrimary: true,
+        }));
+        target.dispatchEvent(new MouseEvent('mouse' + kind, common));
+    };
+    const start = performance.now();
+    fire('down', px, py, 1);
+    let [x, y, moves] = [px, py, 0];
+    await new Promise((done) => {
+        const step = () => {
+            const t = performance.now() - start;
+            if (t >= duration) { done(); return; }
+            const s = Math.sin(2 * Math.PI * t / period);
+            [x, y] = [cx + dx * s, cy + dy * s];
+            fire('move', x, y, 1);
+            moves += 1;
+            requestAnimationFrame(step);
+        };
+        requestAnimationFrame(step);
+    });
+    fire('up', x, y, 0);
+    return [start, performance.now(), moves];
+}"""
+DRAG_PERIOD_MS = 1500.0  # one to-and-fro of the pointer
+
+
+def _drag_row(page, name, kind, press, center, swing, seconds, target) -> DragRate:
+    """Drag (pressed at ``press``, swinging by ``swing`` about ``center``); its row."""
+    args = [*press, *center, *swing, DRAG_PERIOD_MS, seconds * 1000.0]
+    start, end, moves = page.evaluate(DRAG_JS, args)
+    page.wait_for_timeout(1500)  # the pictures still on their way
+    draws = _draws(page, start, kind)
+    what = "/".join(sorted({w for _, w in draws})) or "none"
+    return drag_rate(name, [t for t, _ in draws], start, end, target, moves, what)
+
+
+def _slider_drag(page, case: Case, slider, seconds: float) -> DragRate:
+    handle = slider.locator(".noUi-handle")
+    track = slider.locator(".noUi-target")
+    box, handle_box = track.bounding_box(), handle.bounding_box()
+    x0 = handle_box["x"] + handle_box["width"] / 2
+    y0 = handle_box["y"] + handle_box["height"] / 2
+    middle = box["x"] + box["width"] / 2
+    kind, target = ("3d", FPS_3D) if case.scene else ("2d", FPS_2D)  # the picture it moves
+    return _drag_row(
+        page, f"{case.name}: slider", kind, (x0, y0), (middle, y0), (box["width"] / 3, 0.0),
+        seconds, target,
+    )  # fmt: skip
+
+
+def _key_drag(page, case: Case, explorer, harness, seconds: float) -> DragRate:
+    keys = harness.kernel_eval(page, KEYS)
+    canvas = explorer.locator(".kfanim-canvas, .jupyter-matplotlib-canvas-div canvas").first
+    canvas.scroll_into_view_if_needed()
+    box = canvas.bounding_box()
+    fx, fy = keys[len(keys) // 2]
+    key = (box["x"] + fx * box["width"], box["y"] + fy * box["height"])
+    return _drag_row(page, f"{case.name}: key", "2d", key, key, (0.0, -25.0), seconds, FPS_2D)
+
+
+def _scene_drag(page, case: Case, explorer, seconds: float) -> DragRate:
+    view = explorer.locator(".kfanim-scene canvas, img.widget-image").first
+    view.scroll_into_view_if_needed()
+    box = view.bounding_box()
+    middle = (box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    return _drag_row(page, f"{case.name}: turn", "3d", middle, middle, (80.0, 0.0), seconds, FPS_3D)
+
+
+def _measure(page, harness, case: Case, steps: int, seconds: float, log) -> list:
+    if harness.kernel_eval(page, harness.find_explorer_source(case.cls)) < 1:
+        raise RuntimeError(f"no {case.cls} in notebooks/{case.notebook}.ipynb")
+    explorer = page.locator(f".{harness.MARK}")
+    explorer.scroll_into_view_if_needed()
+    if case.setup:
+        harness.kernel_eval(page, f"_e = _kfanim_under_test\n{case.setup}\nprint(1)")
+    page.wait_for_timeout(300)
+    slider = _slider(explorer, case)
+    rows: list = [_slider_steps(page, case, slider, steps)]
+    rows.append(_slider_drag(page, case, slider, seconds))
+    if case.key:
+        rows.append(_key_drag(page, case, explorer, harness, seconds))
+    if case.scene:
+        rows.append(_scene_drag(page, case, explorer, seconds))
+    harness.kernel_eval(page, UNMARK.format(mark=harness.MARK))
+    for row in rows:
+        print("   ", " | ".join(row.cells()), file=log, flush=True)
+    return rows
+
+
+@contextlib.contextmanager
+def _running_voila(harness, root: Path, home: Path):
+    """Voila serving ``root``'s notebooks/studio.ipynb on a free port (as the browser tests'
+    ``voila`` fixture does)."""
+    port = harness.free_port()
+    command = [
+        sys.executable, "-m", "voila", "notebooks/studio.ipynb", "--no-browser",
+        f"--port={port}", "--Voila.ip=127.0.0.1", "--Voila.port_retries=0",
+    ]  # fmt: skip
+    log = home / "voila.log"
+    process = harness.start_server(command, harness.server_env(home), log, cwd=root)
+    server = harness.Server(f"http://127.0.0.1:{port}", "", log)
+    try:
+        url = server.url("/voila/static/voila.js")
+        harness.wait_for_http(url, process, log, harness.SERVER_START_TIMEOUT)
+        yield server
+    finally:
+        harness.stop_server(process)
+
+
+STUDIO = Case("studio (Voila)", "studio", "Studio", scene=True)
+
+
+def _measure_studio(page, harness, server, steps: int, seconds: float, log) -> list:
+    """The Studio's time slider (steps and a drag) and a drag-to-turn of its 3D view."""
+    page.goto(server.url("/"))
+    studio = page.locator(".kfanim-studio").first
+    studio.wait_for(timeout=harness.SERVER_START_TIMEOUT * 1000)
+    view = studio.locator(".kfanim-scene canvas, img.widget-image").first
+    view.wait_for()
+    page.wait_for_timeout(2000)  # the first pictures
+    studio.evaluate(f"(node) => node.classList.add('{harness.MARK}')")
+    slider = studio.locator(".widget-slider").first
+    rows = [
+        _slider_steps(page, STUDIO, slider, steps),
+        _slider_drag(page, STUDIO, slider, seconds),
+        _scene_drag(page, STUDIO, studio, seconds),
+    ]
+    for row in rows:
+        print("   ", " | ".join(row.cells()), file=log, flush=True)
+    return rows
+
+
+@contextlib.contextmanager
+def _kernel_path(root: Path):
+    """The checkout ``root`` first on the kernel's PYTHONPATH (the server passes its
+    environment on to the kernels it starts)."""
+    old = os.environ.get("PYTHONPATH")
+    os.environ["PYTHONPATH"] = os.pathsep.join([str(root), *([old] if old else [])])
+    try:
+        yield
+    finally:
+        if old is None:
+            del os.environ["PYTHONPATH"]
+        else:
+            os.environ["PYTHONPATH"] = old
+
+
+def run(quick: bool = False, root: str | os.PathLike | None = None, log=None) -> list:
+    log = log or sys.stderr
+    root = Path(root or os.environ.get(ROOT_ENV) or REPO).resolve()
+    if not (root / "notebooks").is_dir():
+        raise ValueError(f"{ROOT_ENV}={root} has no notebooks folder: not a kfanim checkout")
+    harness = _harness()
+    chromium = harness.find_chromium()
+    if chromium is None:
+        raise RuntimeError("Debian's chromium is not installed (apt-get install chromium)")
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError as exc:
+        raise RuntimeError("Playwright is not installed (pip install -e '.[test]')") from exc
+    import pytest
+
+    steps, seconds = (6, 1.5) if quick else (20, 3.0)
+    rows: list = []
+    print(f"  measuring the notebooks of {root}", file=log, flush=True)
+    with tempfile.TemporaryDirectory(prefix="kfanim-bench-browser-") as home:
+        try:
+            with (
+                _kernel_path(root),
+                harness.running_jupyterlab(root, Path(home)) as server,
+                sync_playwright() as playwright,
+            ):
+                browser = playwright.chromium.launch(
+                    executable_path=chromium, args=harness.CHROMIUM_ARGS
+                )
+                context = browser.new_context(
+                    viewport={"width": 1280, "height": 1000}, device_scale_factor=1
+                )
+                context.set_default_timeout(30_000)
+                context.add_init_script(HOOKS_JS % {"mark": harness.MARK})
+                page = context.new_page()  # one page: key presses go to the page in front
+                opened = None
+                for case in CASES:
+                    if not (root / "notebooks" / f"{case.notebook}.ipynb").exists():
+                        continue
+                    if case.notebook != opened:
+                        if opened is not None:
+                            page.evaluate(SHUT_DOWN_JS)  # its kernel: only one runs at a time
+                        harness.open_notebook(page, server, case.notebook)
+                        harness.run_all_cells(page)
+                        if opened is None:
+                            where = harness.kernel_eval(
+                                page, "import json, kfanim; print(json.dumps(kfanim.__file__))"
+                            )
+                            print(f"  the kernel's kfanim: {where}", file=log, flush=True)
+                        opened = case.notebook
+                    print(f"  {case.name} ({case.cls})", file=log, flush=True)
+                    try:
+                        rows += _measure(page, harness, case, steps, seconds, log)
+                    except Exception as exc:  # noqa: BLE001 - one explorer: the others go on
+                        print(f"    FAILED: {exc!r}"[:2000], file=log, flush=True)
+                        rows.append(StepLatency(case.name, [], picture="failed"))
+                if (root / "notebooks" / "studio.ipynb").exists():
+                    if opened is not None:
+                        page.evaluate(SHUT_DOWN_JS)
+                    print(f"  {STUDIO.name}", file=log, flush=True)
+                    try:
+                        with _running_voila(harness, root, Path(home)) as voila:
+                            rows += _measure_studio(page, harness, voila, steps, seconds, log)
+                    except (Exception, pytest.fail.Exception) as exc:  # noqa: BLE001 - reported
+                        print(f"    FAILED: {exc!r}"[:2000], file=log, flush=True)
+                        rows.append(StepLatency(STUDIO.name, [], picture="failed"))
+                browser.close()
+        except pytest.fail.Exception as exc:  # the harness fails like a test: not here
+            raise RuntimeError(str(exc)) from None
+    return rows

@@ -1,0 +1,185 @@
+// The browser side of kfanim.canvas.FrameCanvas: shows the pictures the kernel renders and
+// sends it the pointer, wheel and key events (read kfanim/canvas.py for the protocol).
+//
+// Every frame is drawn, in the order it was sent: each one is decoded as it arrives
+// (createImageBitmap, off the main thread) and drawn once the frames before it are. The kernel
+// sends the next frame only when this view has acknowledged enough of the previous ones, so a
+// slow browser gets fewer, newer frames instead of a queue. Pointer moves are coalesced the same
+// way: at most two are on their way to the kernel; meanwhile only the newest position is kept.
+// The pointer is captured on press, so a drag that leaves the canvas keeps its events.
+
+const RGBA = "application/x-rgba+zlib"; // raw RGBA rows, zlib-compressed (kfanim.canvas)
+
+// A frame's picture: ImageData for RGBA, an ImageBitmap for PNG and JPEG; both are decoded
+// off the main thread.
+async function decode(message, buffer) {
+  const bytes = new Uint8Array(ArrayBuffer.isView(buffer) ? buffer.buffer : buffer,
+    buffer.byteOffset || 0, buffer.byteLength);
+  if (message.mime === RGBA) {
+    const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream("deflate"));
+    const pixels = new Uint8ClampedArray(await new Response(stream).arrayBuffer());
+    const width = pixels.length / 4 / message.rows;
+    return new ImageData(pixels, width, message.rows);
+  }
+  return createImageBitmap(new Blob([bytes], { type: message.mime }));
+}
+
+function render({ model, el }) {
+  const canvas = document.createElement("canvas");
+  const context = canvas.getContext("2d");
+  canvas.className = "kfanim-canvas";
+  canvas.tabIndex = 0; // focusable: key events go to the view that was clicked
+  canvas.draggable = false;
+  canvas.style.display = "block";
+  canvas.style.outline = "none";
+  canvas.style.touchAction = "none"; // a touch drag moves the handle, not the page
+  el.classList.add("kfanim-canvas-view");
+  el.appendChild(canvas);
+
+  // The size the widget starts with; afterwards every new size comes with a full frame.
+  const resize = () => {
+    const [width, height] = [model.get("width"), model.get("height")];
+    canvas.width = width;
+    canvas.height = height;
+    canvas.style.width = `${width}px`;
+    canvas.style.height = `${height}px`;
+    context.fillStyle = "white";
+    context.fillRect(0, 0, width, height);
+  };
+  resize();
+  const setCursor = () => { canvas.style.cursor = model.get("cursor"); };
+  setCursor();
+
+  // -- frames ---------------------------------------------------------------------------
+  let chain = Promise.resolve();
+  let alive = true;
+  let outstanding = 0; // input events on their way to the kernel (at most MAX_EVENTS)
+  const MAX_EVENTS = 2;
+  let drawn = 0; // the newest frame drawn
+  let pendingMove = null;
+  canvas.dataset.frames = "0";
+  const onMessage = (message, buffers) => {
+    if (message.type === "frame") {
+      const decoded = decode(message, buffers[0]);
+      chain = chain
+        .then(async () => {
+          const picture = await decoded;
+          if (!alive) return;
+          if (message.width !== canvas.width || message.height !== canvas.height) {
+            canvas.width = message.width; // a new size always comes with a full frame
+            canvas.height = message.height;
+            canvas.style.width = `${message.width}px`;
+            canvas.style.height = `${message.height}px`;
+          }
+          if (picture instanceof ImageData) {
+            context.putImageData(picture, message.x, message.y);
+          } else {
+            context.drawImage(picture, message.x, message.y);
+            picture.close();
+          }
+          canvas.dataset.frames = String(Number(canvas.dataset.frames) + 1);
+          canvas.dataset.seq = String(message.seq);
+          window.dispatchEvent(new CustomEvent("kfanim-frame", { detail: { canvas, seq: message.seq } }));
+        })
+        .catch((error) => console.error("kfanim canvas: a frame could not be drawn", error))
+        .then(() => {
+          drawn = message.seq;
+          // The acknowledgement rides on the next input event; alone only when the kernel
+          // waits for it (it has as many frames on their way as it allows).
+          if (alive && message.ack) model.send({ type: "ack", seq: drawn });
+        });
+    } else if (message.type === "done") {
+      outstanding = Math.max(0, outstanding - 1);
+      flushMove();
+    }
+  };
+  model.on("msg:custom", onMessage);
+  model.on("change:cursor", setCursor);
+
+  // -- input ----------------------------------------------------------------------------
+  const where = (event) => {
+    const box = canvas.getBoundingClientRect();
+    const sx = box.width ? canvas.width / box.width : 1;
+    const sy = box.height ? canvas.height / box.height : 1;
+    return { x: (event.clientX - box.left) * sx, y: (event.clientY - box.top) * sy };
+  };
+  const modifiers = (event) => ({
+    shift: event.shiftKey, ctrl: event.ctrlKey, alt: event.altKey, meta: event.metaKey,
+  });
+  const send = (content) => { outstanding += 1; model.send({ ...content, ack: drawn }); };
+  const flushMove = () => {
+    if (pendingMove !== null && outstanding < MAX_EVENTS) {
+      const move = pendingMove;
+      pendingMove = null;
+      send(move);
+    }
+  };
+  const pointer = (type, event) => ({
+    type, ...where(event), button: event.button, buttons: event.buttons, ...modifiers(event),
+  });
+
+  const listeners = {
+    pointerdown: (event) => {
+      if (event.button !== 0 && event.button !== 2) return;
+      try { canvas.setPointerCapture(event.pointerId); } catch (error) { /* not active */ }
+      canvas.focus({ preventScroll: true });
+      event.preventDefault();
+      pendingMove = null;
+      send(pointer("down", event));
+    },
+    pointermove: (event) => {
+      pendingMove = pointer("move", event);
+      flushMove();
+    },
+    pointerup: (event) => {
+      try { canvas.releasePointerCapture(event.pointerId); } catch (error) { /* not held */ }
+      if (pendingMove !== null) { send(pendingMove); pendingMove = null; }
+      send(pointer("up", event));
+    },
+    pointercancel: (event) => { pendingMove = null; send(pointer("up", event)); },
+    pointerleave: (event) => {
+      if (!canvas.hasPointerCapture(event.pointerId)) send(pointer("leave", event));
+    },
+    dblclick: (event) => { event.preventDefault(); send(pointer("dblclick", event)); },
+    wheel: (event) => {
+      if (!model.get("capture_wheel")) return; // 2D figures let the page scroll
+      event.preventDefault();
+      send({ type: "wheel", ...where(event), dy: event.deltaY, ...modifiers(event) });
+    },
+    keydown: (event) => {
+      if (!model.get("capture_keys")) return;
+      event.preventDefault();
+      event.stopPropagation(); // JupyterLab's shortcuts must not see it
+      send({ type: "keydown", key: event.key, repeat: event.repeat, ...modifiers(event) });
+    },
+    keyup: (event) => {
+      if (!model.get("capture_keys")) return;
+      event.preventDefault();
+      event.stopPropagation();
+      send({ type: "keyup", key: event.key, ...modifiers(event) });
+    },
+    contextmenu: (event) => event.preventDefault(),
+    dragstart: (event) => event.preventDefault(),
+  };
+  for (const [name, listener] of Object.entries(listeners)) {
+    canvas.addEventListener(name, listener, { passive: false });
+  }
+  // Without a kernel (a saved notebook reopened): the picture stored with the widget.
+  const fallback = model.get("fallback");
+  if (fallback && fallback.byteLength) {
+    const bytes = new Uint8Array(fallback.buffer || fallback);
+    createImageBitmap(new Blob([bytes], { type: "image/png" })).then((bitmap) => {
+      if (alive && canvas.dataset.frames === "0") context.drawImage(bitmap, 0, 0);
+      bitmap.close();
+    }).catch(() => {});
+  }
+  model.send({ type: "ready" }); // a new view: the kernel sends it a full frame
+
+  return () => {
+    alive = false;
+    model.off("msg:custom", onMessage);
+    model.off("change:cursor", setCursor);
+  };
+}
+
+export default { render };

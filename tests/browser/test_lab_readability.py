@@ -1,0 +1,93 @@
+"""Readable in a real JupyterLab and chromium: no control label cut off ("number of ke..."), and
+lesson 07's angle sliders kept together (never one alone on a second row).
+
+Measured in the page, in the font chromium really uses: an element whose text is wider than
+its box (``scrollWidth > clientWidth``) shows an ellipsis.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from .conftest import errors_on_page, open_notebook, run_all_cells
+
+REPO = Path(__file__).resolve().parents[2]
+
+# Every visible control label and toggle button: cut off when its text is wider than its box.
+CUT_LABELS_JS = """() => {
+    const selector = '.widget-label, .jupyter-widget-label, .widget-toggle-button, '
+        + '.jupyter-widget-toggle-button, .widget-button, .jupyter-button';
+    const cut = [];
+    for (const el of document.querySelectorAll(selector)) {
+        if (!el.offsetParent || !el.textContent.trim()) continue;
+        if (el.scrollWidth > el.clientWidth + 1) {
+            cut.push(`${el.textContent.trim()} (${el.scrollWidth} > ${el.clientWidth} px)`);
+        }
+    }
+    return cut;
+}"""
+
+# The left and top of the sliders labelled alpha, beta, gamma of every FixedEuler explorer.
+ANGLE_SLIDERS_JS = """() => {
+    const boxes = [];
+    for (const el of document.querySelectorAll('.widget-slider, .jupyter-widget-slider')) {
+        const label = el.querySelector('.widget-label, .jupyter-widget-label');
+        const text = label ? label.textContent.trim() : '';
+        if (['\u03b1', '\u03b2', '\u03b3'].includes(text)) {
+            const r = el.getBoundingClientRect();
+            boxes.push({text, left: Math.round(r.left), top: Math.round(r.top)});
+        }
+    }
+    return boxes;
+}"""
+
+
+@pytest.mark.parametrize(
+    "notebook",
+    [
+        pytest.param(
+            "04_global_methods",
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="global_curves.py: ToggleButtons of 110 px cut 'equally spaced' (118 px "
+                "here) and 'clamped uniform' (130 px); use _layout.toggle_buttons",
+            ),
+        ),
+        "05_rotation_matrices",
+        "06_matrix_interpolation",
+        "07_fixed_and_euler_angles",
+        "08_gimbal_lock",
+        "09_quaternions_and_slerp",
+    ],
+)
+def test_no_control_label_is_cut_off(page, jupyterlab, shots, notebook):
+    if not (REPO / "notebooks" / f"{notebook}.ipynb").exists():
+        pytest.skip(f"notebooks/{notebook}.ipynb is not written yet")
+    open_notebook(page, jupyterlab, notebook)
+    run_all_cells(page)
+    assert errors_on_page(page) == []
+    page.wait_for_timeout(1000)
+    shots.take(page, "run-all")
+    cut = page.evaluate(CUT_LABELS_JS)
+    if notebook.startswith("07"):
+        boxes = page.evaluate(ANGLE_SLIDERS_JS)
+        assert len(boxes) >= 3, boxes
+        for first in range(0, len(boxes) - 2, 3):  # alpha, beta, gamma of one explorer
+            alpha, beta, gamma = boxes[first : first + 3]
+            assert alpha["left"] == beta["left"] == gamma["left"], boxes  # one column
+            assert alpha["top"] < beta["top"] < gamma["top"], boxes
+            explorer = page.locator(".kfanim-explorer").filter(has_text="fixed order").first
+            explorer.scroll_into_view_if_needed()
+            shots.take(explorer, "fixed-euler-controls")
+    if notebook.startswith("08"):  # the gauge says what its 0 and 1 mean, beside it
+        gimbal = page.locator(".kfanim-explorer").filter(has_text="pitch to 90").first
+        gimbal.scroll_into_view_if_needed()
+        scale = gimbal.get_by_text("0\u00a0=\u00a0free, 1\u00a0=\u00a0locked").first
+        assert scale.is_visible()
+        gauge = gimbal.locator(".widget-hprogress, .jupyter-widget-hprogress").first
+        below = scale.bounding_box()["y"] - gauge.bounding_box()["y"]
+        assert 0 < below < 60, below  # right under the gauge
+        shots.take(gimbal, "gimbal-gauge")
+    assert cut == []
