@@ -36,7 +36,17 @@ CORE = (
 )
 PUBLIC_CORE = tuple(name for name in CORE if not name.startswith("_"))
 VIEWS = ("plot", "figures", "scene", "canvas")
-HEAVY = ("matplotlib", "pyvista", "vtk", "vtkmodules", "ipywidgets", "scipy", "IPython", "trame", "anywidget")
+HEAVY = (
+    "matplotlib",
+    "pyvista",
+    "vtk",
+    "vtkmodules",
+    "ipywidgets",
+    "scipy",
+    "IPython",
+    "trame",
+    "anywidget",
+)
 
 
 def imported_modules(path: Path) -> list[tuple[int, str]]:

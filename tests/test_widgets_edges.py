@@ -491,3 +491,38 @@ def test_readouts_print_numbers_for_reading_in_any_state(factory, data):
     for name, value in data.draw(st.lists(control_steps(explorer), min_size=1, max_size=8)):
         from_page(explorer.controls[name], value)
         assert not unreadable(explorer), (name, value)
+
+
+# -- the limit helpers the fixes rest on ----------------------------------------------------------
+
+
+def test_fit_limits_leave_frozen_axes_and_the_axes_sharing_them_alone():
+    from kfanim import plot
+
+    fig = plot.new_figure((4.0, 3.0), dpi=80)
+    top = fig.add_subplot(2, 1, 1)
+    below = fig.add_subplot(2, 1, 2, sharex=top)
+    plot.set_limits(top, x=[0.0, 1.0], y=[0.0, 1.0])
+    plot.set_limits(below, y=[0.0, 1.0])
+    limits = (top.get_xlim(), top.get_ylim())
+    plot.freeze_limits(top)
+    assert not plot.fit_limits(top, x=[-5.0, 5.0], y=[-5.0, 5.0])
+    plot.set_limits(top, x=[-5.0, 5.0], y=[-5.0, 5.0])
+    assert (top.get_xlim(), top.get_ylim()) == limits
+    assert plot.fit_limits(below, x=[-5.0, 5.0], y=[-5.0, 5.0])  # its y is its own
+    assert below.get_ylim()[1] > 5.0 and top.get_xlim() == limits[0]  # the shared x is not
+    plot.freeze_limits(top, False)
+    assert plot.fit_limits(top, y=[-5.0, 5.0])
+
+
+def test_fit_limits_make_room_for_data_at_an_edge():
+    from kfanim import plot
+
+    fig = plot.new_figure((4.0, 3.0), dpi=80)
+    ax = fig.add_subplot()
+    ax.set_ylim(0.0, 1.0)
+    ax._kfanim_fitted = True
+    assert not plot.fit_limits(ax, y=[0.2, 0.9])  # inside, away from the edges
+    assert plot.fit_limits(ax, y=[0.2, 0.99])  # a marker at 0.99 would be cut at the top
+    low, high = ax.get_ylim()
+    assert low == 0.0 and high >= 0.99 + 0.06
