@@ -32,6 +32,7 @@ dependencies:
   - nbval>=0.11
   - jsonschema>=4.18
   - scipy>=1.12
+  - splines>=0.3
   - ruff>=0.6
   - playwright-python>=1.45
   - jupyter-repo2docker>=2024.7

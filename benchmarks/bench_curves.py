@@ -22,11 +22,14 @@ def _keys(rng: np.random.Generator, dim: int | None):
     return times, rng.normal(size=shape)
 
 
-def _fd_tangents(times: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """The lesson's finite differences (one-sided at the ends), for the scipy side."""
+def _catmull_rom_tangents(times: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Catmull-Rom's tangents (the quadratic through three keys; one-sided at the ends), for the
+    scipy side, so that both sides build the same curve."""
     v = values if values.ndim == 2 else values[:, None]
     out = np.empty_like(v)
-    out[1:-1] = (v[2:] - v[:-2]) / (times[2:] - times[:-2])[:, None]
+    h = np.diff(times)[:, None]
+    slopes = np.diff(v, axis=0) / h
+    out[1:-1] = (h[1:] * slopes[:-1] + h[:-1] * slopes[1:]) / (h[:-1] + h[1:])
     out[0] = (v[1] - v[0]) / (times[1] - times[0])
     out[-1] = (v[-1] - v[-2]) / (times[-1] - times[-2])
     return out if values.ndim == 2 else out[:, 0]
@@ -52,7 +55,7 @@ def run(quick: bool = False) -> list[Comparison]:
         name = f"Hermite {KEYS} keys {label}, {samples}"
         rows.append(_row(name, ours, "scipy CubicHermiteSpline", ref, t, repeat))
         ours = curves.CatmullRom(times, values)
-        ref = interpolate.CubicHermiteSpline(times, values, _fd_tangents(times, values))
+        ref = interpolate.CubicHermiteSpline(times, values, _catmull_rom_tangents(times, values))
         name = f"CatmullRom {KEYS} keys {label}, {samples}"
         rows.append(_row(name, ours, "scipy CubicHermiteSpline", ref, t, repeat))
     u = np.linspace(0.0, 1.0, count)

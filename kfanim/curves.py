@@ -109,6 +109,7 @@ __all__ = [
     "MAX_BSPLINE_POINTS",
     "MAX_POLYNOMIAL_KEYS",
     "MAX_POLYNOMIAL_WORK",
+    "CATMULL_ROM_TANGENTS",
     "catmull_rom_tangents",
     "kochanek_bartels_tangents",
 ]
@@ -337,25 +338,71 @@ class Hermite(_LocalCurve):
         self._set_hermite(times, values2d, tangents2d, tangents2d)
 
 
-def catmull_rom_tangents(times: ArrayLike, values: ArrayLike) -> np.ndarray:
-    """The lesson's finite-difference tangents ``P'_i = (P_{i+1} - P_{i-1})/(t_{i+1} - t_{i-1})``.
+#: The names of ``CatmullRom``'s tangent rules (the ``tangents=`` option), the default first.
+CATMULL_ROM_TANGENTS = ("quadratic", "finite-difference")
 
-    At the end keys (which lack a neighbour) the one-sided differences
-    ``P'_0 = (P_1 - P_0)/(t_1 - t_0)`` and ``P'_n = (P_n - P_{n-1})/(t_n - t_{n-1})``.
-    Same shape as ``values``; needs at least 2 keys.
+
+def catmull_rom_tangents(
+    times: ArrayLike, values: ArrayLike, tangents: str = "quadratic"
+) -> np.ndarray:
+    """The Catmull-Rom tangents dP/dt at the keys, by the rule named ``tangents``.
+
+    With the time steps ``h_{i-1} = t_i - t_{i-1}``, ``h_i = t_{i+1} - t_i`` and the chord
+    slopes ``v_k = (P_{k+1} - P_k) / h_k``, at an inner key:
+
+    ``"quadratic"`` (the default, Catmull-Rom / Barry-Goldman on any times)
+        ``P'_i = (h_i v_{i-1} + h_{i-1} v_i) / (h_{i-1} + h_i)``: the derivative at ``t_i`` of
+        the quadratic through the keys ``i - 1``, ``i``, ``i + 1``. A quadratic is reproduced
+        exactly, whatever the spacing (``splines.CatmullRom(values, grid=times)`` has the same
+        tangents at the inner keys).
+    ``"finite-difference"`` (the slide's formula)
+        ``P'_i = (P_{i+1} - P_{i-1}) / (t_{i+1} - t_{i-1})``, the slope of the chord between the
+        neighbours: it ignores where ``t_i`` lies between them.
+
+    On uniform times both are ``(P_{i+1} - P_{i-1}) / (2 h)``. At the end keys (one neighbour)
+    both rules use the one-sided chord slope ``P'_0 = v_0`` and ``P'_n = v_{n-1}``. Same shape as
+    ``values``; needs at least 2 keys.
     """
+    rule = _check_tangent_rule(tangents)
     times = check_times("times", times, minimum=2)
     values2d, scalar = check_values("values", values, count=times.size)
-    tangents = _catmull_rom_tangents(times, values2d)
-    return tangents[:, 0] if scalar else tangents
+    result = _catmull_rom_tangents(times, values2d, rule)
+    return result[:, 0] if scalar else result
 
 
-def _catmull_rom_tangents(times: np.ndarray, values: np.ndarray) -> np.ndarray:
+def _check_tangent_rule(tangents) -> str:
+    if not isinstance(tangents, str):
+        raise ValueError(
+            f"tangents must name a rule, one of {', '.join(map(repr, CATMULL_ROM_TANGENTS))}; "
+            f"got {_short_repr(tangents)} (for tangents given as numbers use kf.Hermite)"
+        )
+    check_choice("tangents", tangents, CATMULL_ROM_TANGENTS)
+    return tangents
+
+
+def _short_repr(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _chord_slopes(times: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """``v_k = (P_{k+1} - P_k) / (t_{k+1} - t_k)``, shape ``(n - 1, d)``."""
+    with np.errstate(over="ignore", invalid="ignore"):  # checked by the callers
+        return np.diff(values, axis=0) / np.diff(times)[:, None]
+
+
+def _catmull_rom_tangents(times: np.ndarray, values: np.ndarray, rule: str) -> np.ndarray:
     tangents = np.empty_like(values)
+    slopes = _chord_slopes(times, values)
     with np.errstate(over="ignore", invalid="ignore"):  # checked below
-        tangents[1:-1] = (values[2:] - values[:-2]) / (times[2:] - times[:-2])[:, None]
-        tangents[0] = (values[1] - values[0]) / (times[1] - times[0])
-        tangents[-1] = (values[-1] - values[-2]) / (times[-1] - times[-2])
+        if rule == "quadratic":
+            steps = np.diff(times)[:, None]
+            before, after = steps[:-1], steps[1:]
+            tangents[1:-1] = (after * slopes[:-1] + before * slopes[1:]) / (before + after)
+        else:
+            tangents[1:-1] = (values[2:] - values[:-2]) / (times[2:] - times[:-2])[:, None]
+        tangents[0] = slopes[0]
+        tangents[-1] = slopes[-1]
     return _check_tangents("tangent", tangents)
 
 
@@ -372,18 +419,29 @@ def _check_tangents(what: str, tangents: np.ndarray) -> np.ndarray:
 
 
 class CatmullRom(_LocalCurve):
-    """Hermite interpolation with the lesson's finite-difference tangents.
+    """Catmull-Rom: Hermite interpolation with tangents computed from the neighbouring keys.
 
-    ``P'_i = (P_{i+1} - P_{i-1}) / (t_{i+1} - t_{i-1})`` at inner keys; at the end keys the
-    one-sided differences ``(P_1 - P_0)/(t_1 - t_0)`` and ``(P_n - P_{n-1})/(t_n - t_{n-1})``
-    (see ``catmull_rom_tangents``). With 2 keys this is the straight line between them.
-    Works for non-uniform times as is (the tangents are dP/dt). Needs at least 2 keys.
+    ``tangents`` names the rule (see ``catmull_rom_tangents``):
+
+    - ``"quadratic"`` (default): ``P'_i`` is the derivative at ``t_i`` of the quadratic through
+      keys ``i - 1, i, i + 1``, ``(h_i v_{i-1} + h_{i-1} v_i) / (h_{i-1} + h_i)`` with the chord
+      slopes ``v_k`` and time steps ``h_k``. This is the Catmull-Rom (Barry-Goldman) spline on
+      non-uniform times; it reproduces any quadratic exactly between ``t_1`` and ``t_{n-1}``.
+    - ``"finite-difference"``: the slide's ``(P_{i+1} - P_{i-1}) / (t_{i+1} - t_{i-1})``.
+
+    Both agree on uniform times. At the end keys both use the one-sided chord slope
+    ``(P_1 - P_0)/(t_1 - t_0)`` and ``(P_n - P_{n-1})/(t_n - t_{n-1})``. With 2 keys this is the
+    straight line between them. The tangents are dP/dt; ``tangent_rule`` keeps the rule's name.
+    Another name (or tangents given as numbers: use ``Hermite``) raises ``ValueError``. Needs at
+    least 2 keys.
     """
 
-    def __init__(self, times: ArrayLike, values: ArrayLike):
+    def __init__(self, times: ArrayLike, values: ArrayLike, tangents: str = "quadratic"):
+        rule = _check_tangent_rule(tangents)
         times, values2d = self._set_keys(times, values, minimum=2)
-        tangents = _catmull_rom_tangents(times, values2d)
-        self._set_hermite(times, values2d, tangents, tangents)
+        self.tangent_rule = rule
+        result = _catmull_rom_tangents(times, values2d, rule)
+        self._set_hermite(times, values2d, result, result)
 
 
 def _check_shape_parameter(name: str, value: ArrayLike, count: int) -> np.ndarray:
@@ -407,17 +465,20 @@ def kochanek_bartels_tangents(
 ):
     """Incoming and outgoing Kochanek-Bartels tangents (dP/dt) at every key.
 
-    At an inner key with chords ``A = P_i - P_{i-1}``, ``B = P_{i+1} - P_i``, span
-    ``T = t_{i+1} - t_{i-1}`` and tension t, continuity c, bias b::
+    At an inner key with tension τ (tau), continuity c, bias b, the time steps
+    ``h_{i-1} = t_i - t_{i-1}``, ``h_i = t_{i+1} - t_i``, the span
+    ``Δ_i = h_{i-1} + h_i = t_{i+1} - t_{i-1}`` and the chord slopes
+    ``v_{i-1} = (P_i - P_{i-1}) / h_{i-1}``, ``v_i = (P_{i+1} - P_i) / h_i``::
 
-        incoming = [(1-t)(1-c)(1+b) A + (1-t)(1+c)(1-b) B] / T
-        outgoing = [(1-t)(1+c)(1+b) A + (1-t)(1-c)(1-b) B] / T
+        incoming = (1-τ) [(1-c)(1+b) h_i v_{i-1} + (1+c)(1-b) h_{i-1} v_i] / Δ_i
+        outgoing = (1-τ) [(1+c)(1+b) h_i v_{i-1} + (1-c)(1-b) h_{i-1} v_i] / Δ_i
 
-    This is the classic (uniform) formula with the chords divided by ``T``: on uniform times it
-    is the classic tangent per unit time, and with t = c = b = 0 both equal the lesson's
-    Catmull-Rom ``(P_{i+1} - P_{i-1}) / (t_{i+1} - t_{i-1})`` on any times. At the end keys:
-    ``(1 - t)`` times the one-sided difference. Returns ``(incoming, outgoing)``, each shaped
-    like ``values``.
+    the non-uniform Kochanek-Bartels tangents of the ``splines`` package
+    (``splines.KochanekBartels(values, grid=times, tcb=...)`` at the inner keys). On uniform
+    times ``h_i v_{i-1} = P_i - P_{i-1}`` and ``h_{i-1} v_i = P_{i+1} - P_i``: the classic
+    formula with the chords divided by ``Δ_i = 2h``. With τ = c = b = 0 both are
+    ``CatmullRom``'s default tangent on any times. At the end keys: ``(1 - τ)`` times the
+    one-sided chord slope. Returns ``(incoming, outgoing)``, each shaped like ``values``.
     """
     times = check_times("times", times, minimum=2)
     values2d, scalar = check_values("values", values, count=times.size)
@@ -438,21 +499,21 @@ def _kb_tangents(times, values, tension, continuity, bias):
     t, c, b = tension[:, None], continuity[:, None], bias[:, None]
     incoming = np.empty_like(values)
     outgoing = np.empty_like(values)
-    span = (times[2:] - times[:-2])[:, None]
+    slopes = _chord_slopes(times, values)
+    steps = np.diff(times)[:, None]
+    span = steps[:-1] + steps[1:]
     ti, ci, bi = t[1:-1], c[1:-1], b[1:-1]
     with np.errstate(over="ignore", invalid="ignore"):  # checked below
-        before = values[1:-1] - values[:-2]
-        after = values[2:] - values[1:-1]
+        before = steps[1:] * slopes[:-1]  # h_i v_{i-1}
+        after = steps[:-1] * slopes[1:]  # h_{i-1} v_i
         incoming[1:-1] = (
             (1 - ti) * ((1 - ci) * (1 + bi) * before + (1 + ci) * (1 - bi) * after) / span
         )
         outgoing[1:-1] = (
             (1 - ti) * ((1 + ci) * (1 + bi) * before + (1 - ci) * (1 - bi) * after) / span
         )
-        first = (values[1] - values[0]) / (times[1] - times[0])
-        last = (values[-1] - values[-2]) / (times[-1] - times[-2])
-        incoming[0] = outgoing[0] = (1 - t[0]) * first
-        incoming[-1] = outgoing[-1] = (1 - t[-1]) * last
+        incoming[0] = outgoing[0] = (1 - t[0]) * slopes[0]
+        incoming[-1] = outgoing[-1] = (1 - t[-1]) * slopes[-1]
     why = "incoming tangent (values, tension, continuity or bias too large)"
     _check_tangents(why, incoming)
     _check_tangents(why.replace("incoming", "outgoing"), outgoing)
@@ -462,11 +523,12 @@ def _kb_tangents(times, values, tension, continuity, bias):
 class KochanekBartels(_LocalCurve):
     """Hermite interpolation with Kochanek-Bartels (TCB) tangents.
 
-    ``tension``, ``continuity`` and ``bias`` are scalars or one number per key (typically in
-    [-1, 1]); the formulas are in ``kochanek_bartels_tangents``. Segment i starts with the
-    outgoing tangent of key i and ends with the incoming tangent of key i+1, so ``continuity``
-    != 0 makes a corner. All zero gives ``CatmullRom`` exactly, on uniform and non-uniform times.
-    ``tangents`` is ``outgoing_tangents``. Needs at least 2 keys.
+    ``tension`` (τ), ``continuity`` (c) and ``bias`` (b) are scalars or one number per key
+    (typically in [-1, 1]); the formulas are in ``kochanek_bartels_tangents``. Segment i starts
+    with the outgoing tangent of key i and ends with the incoming tangent of key i+1, so
+    ``continuity`` != 0 makes a corner. All zero gives ``CatmullRom``'s default (quadratic)
+    tangents exactly, on uniform and non-uniform times. ``tangents`` is ``outgoing_tangents``.
+    Needs at least 2 keys.
     """
 
     def __init__(

@@ -81,12 +81,13 @@ def test_catmull_rom_matches_scipy_with_finite_difference_tangents(dim):
     times, values = keys(rng, 8, dim)
     tangents = independent_fd_tangents(times, values)
     ref = interpolate.CubicHermiteSpline(times, values, tangents)
-    ours = CatmullRom(times, values)
+    ours = CatmullRom(times, values, tangents="finite-difference")
     assert_allclose(ours.tangents, tangents, rtol=1e-12, atol=1e-12)
     t = samples(times)
     for order in range(4):
         assert_allclose(ours.derivative(t, order), ref(t, order), rtol=1e-9, atol=1e-9)
-    assert_allclose(catmull_rom_tangents(times, values), tangents, rtol=1e-12, atol=1e-12)
+    slide = catmull_rom_tangents(times, values, tangents="finite-difference")
+    assert_allclose(slide, tangents, rtol=1e-12, atol=1e-12)
 
 
 def test_catmull_rom_end_keys_use_one_sided_differences():
@@ -405,10 +406,11 @@ def test_segment_geometry_of_catmull_rom_and_kochanek_bartels():
     rng = np.random.default_rng(22)
     times, values = keys(rng, 6, 2)
     ref = interpolate.CubicHermiteSpline(times, values, independent_fd_tangents(times, values))
+    slide = CatmullRom(times, values, tangents="finite-difference")
     kb = KochanekBartels(times, values, tension=0.3, continuity=-0.4, bias=0.2)
     for i in range(times.size - 1):
         t = times[i] + POWERS_U * (times[i + 1] - times[i])
-        assert_allclose(POWERS @ hermite_matrix() @ CatmullRom(times, values).segment_geometry(i),
+        assert_allclose(POWERS @ hermite_matrix() @ slide.segment_geometry(i),
                         ref(t), atol=1e-12)  # fmt: skip
         # differing tangents: outgoing at key i, incoming at key i + 1
         assert_allclose(POWERS @ hermite_matrix() @ kb.segment_geometry(i), kb(t), atol=1e-12)

@@ -58,9 +58,12 @@ def test_linear_track_is_numpy_interp_and_holds_the_ends():
     np.testing.assert_allclose(track(QUERY), expected, atol=1e-12)
 
 
-def test_catmull_rom_track_against_scipy_hermite_with_finite_difference_tangents():
+def test_catmull_rom_track_against_scipy_hermite_with_three_key_quadratic_tangents():
     tangents = np.empty_like(VALUES)
-    tangents[1:-1] = (VALUES[2:] - VALUES[:-2]) / (TIMES[2:] - TIMES[:-2])[:, None]
+    steps = np.diff(TIMES)[:, None]
+    slopes = np.diff(VALUES, axis=0) / steps
+    # derivative at t_i of the quadratic through keys i - 1, i, i + 1 (non-uniform Catmull-Rom)
+    tangents[1:-1] = (steps[1:] * slopes[:-1] + steps[:-1] * slopes[1:]) / (steps[:-1] + steps[1:])
     tangents[0] = (VALUES[1] - VALUES[0]) / (TIMES[1] - TIMES[0])
     tangents[-1] = (VALUES[-1] - VALUES[-2]) / (TIMES[-1] - TIMES[-2])
     oracle = interpolate.CubicHermiteSpline(TIMES, VALUES, tangents)

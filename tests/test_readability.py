@@ -54,36 +54,6 @@ STATIC = {
 }
 
 
-# Defects measured here in modules this suite does not own; each names the change that fixes
-# it. Strict: once fixed, the test passes and the entry must go.
-OWNED_ELSEWHERE = {
-    ("overlap", "hermite_explorer"): "hermite.py: the basis panel's x tick 0.00 meets its y tick "
-    "-0.25 and its x label 'u' meets the title 'weighted sum at u' below (GRID hspace, basis ylim)",
-    ("legend", "hermite_explorer"): "hermite.py: the basis legend (loc='center right') covers "
-    "H0..H3; place it outside the axes",
-    ("legend", "linear_explorer"): "linear.py: the dx/dt, dy/dt legend (upper right) covers dy/dt",
-    ("legend", "bezier_explorer"): "global_curves.py: the legend (lower right) covers the control "
-    "polygon",
-    ("legend", "bspline_explorer"): "global_curves.py: the legend (lower right) covers the control "
-    "points",
-    (
-        "labels",
-        "polynomial_explorer",
-    ): "global_curves.py: ToggleButtons 'equally spaced' in 110 px; use _layout.toggle_buttons",
-    ("labels", "bspline_explorer"): "global_curves.py: ToggleButtons 'clamped uniform' in 110 px; "
-    "use _layout.toggle_buttons",
-}
-
-
-def cases(kind: str):
-    return [
-        pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=OWNED_ELSEWHERE[kind, n]))
-        if (kind, n) in OWNED_ELSEWHERE
-        else n
-        for n in EXPLORERS
-    ]
-
-
 def test_every_static_figure_and_explorer_is_covered():
     assert sorted(STATIC) == sorted(figures.__all__)
     assert len(EXPLORERS) >= 16
@@ -291,7 +261,7 @@ def test_explorer_text_is_at_least_11_px(name):
     assert not small, small
 
 
-@pytest.mark.parametrize("name", cases("overlap"))
+@pytest.mark.parametrize("name", EXPLORERS)
 def test_explorer_texts_do_not_overlap_or_stick_out(name):
     figure, e = figure_of(name), explorer(name)
     assert not overlapping(figure)
@@ -307,12 +277,12 @@ def test_explorer_texts_do_not_overlap_or_stick_out(name):
             text.set_visible(False)
 
 
-@pytest.mark.parametrize("name", cases("legend"))
+@pytest.mark.parametrize("name", EXPLORERS)
 def test_explorer_legends_do_not_cover_the_curves(name):
     assert not covered_lines(figure_of(name))
 
 
-@pytest.mark.parametrize("name", cases("labels"))
+@pytest.mark.parametrize("name", EXPLORERS)
 def test_explorer_control_labels_fit(name):
     assert not truncated_labels(explorer(name).view)
 
@@ -333,3 +303,18 @@ def test_static_figure_is_readable(name):
     assert not overlapping(figure)
     assert not outside(figure)
     assert not covered_lines(figure)
+
+
+# -- the Studio (projected in class) ------------------------------------------------------------
+@pytest.mark.parametrize("track", ["position", "orientation", "throttle"])
+def test_the_studio_figure_is_readable_for_every_track_shown(track):
+    from kfanim.studio import Studio
+
+    studio = Studio()
+    studio.choose_track(track)  # the graph editor re-labels itself for the track
+    figure = studio.figure
+    small = [(t.get_text(), round(size_px(t), 1)) for t in texts(figure) if size_px(t) < MIN_PX]
+    assert not small, small
+    assert not overlapping(figure)
+    assert not outside(figure)
+    studio.viewer.close()

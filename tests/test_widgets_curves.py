@@ -68,10 +68,12 @@ def finite_xy(line) -> np.ndarray:
 
 
 def catmull_rom_slopes(times, values) -> np.ndarray:
-    """The lesson's finite differences, written out here as the oracle."""
+    """Catmull-Rom's tangents written out as the oracle: the derivative at t_i of the quadratic
+    through keys i - 1, i, i + 1 (the slide's finite difference on uniform times)."""
     times, values = np.asarray(times, float), np.asarray(values, float)
     slopes = np.empty_like(values)
-    slopes[1:-1] = (values[2:] - values[:-2]) / (times[2:] - times[:-2])
+    h, v = np.diff(times), np.diff(values) / np.diff(times)
+    slopes[1:-1] = (h[1:] * v[:-1] + h[:-1] * v[1:]) / (h[:-1] + h[1:])
     slopes[0] = (values[1] - values[0]) / (times[1] - times[0])
     slopes[-1] = (values[-1] - values[-2]) / (times[-1] - times[-2])
     return slopes

@@ -60,7 +60,12 @@ function render({ model, el }) {
   canvas.dataset.frames = "0";
   const onMessage = (message, buffers) => {
     if (message.type === "frame") {
-      const decoded = decode(message, buffers[0]);
+      const received = performance.now();
+      let decodedAt = 0;
+      const decoded = decode(message, buffers[0]).then((picture) => {
+        decodedAt = performance.now();
+        return picture;
+      });
       chain = chain
         .then(async () => {
           const picture = await decoded;
@@ -79,7 +84,11 @@ function render({ model, el }) {
           }
           canvas.dataset.frames = String(Number(canvas.dataset.frames) + 1);
           canvas.dataset.seq = String(message.seq);
-          window.dispatchEvent(new CustomEvent("kfanim-frame", { detail: { canvas, seq: message.seq } }));
+          // For tests and benchmarks: when this frame arrived, was decoded and was drawn.
+          const timing = { received, decoded: decodedAt, drawn: performance.now() };
+          window.dispatchEvent(new CustomEvent("kfanim-frame", {
+            detail: { canvas, seq: message.seq, bytes: buffers[0].byteLength, ...timing },
+          }));
         })
         .catch((error) => console.error("kfanim canvas: a frame could not be drawn", error))
         .then(() => {

@@ -210,6 +210,7 @@ class Studio(FramePlayer, Explorer):
             grid = fig.add_gridspec(2, 1, height_ratios=[1.0, 1.8], hspace=0.45, **margins)
             self.timeline = Timeline(fig.add_subplot(grid[0]))
             self.graph = GraphEditor(fig.add_subplot(grid[1], sharex=self.timeline.ax))
+        plot.readable_text(fig)  # no text under 11 px: the Studio is projected in class
         self.figure = fig
         self.timeline_ax, self.graph_ax = self.timeline.ax, self.graph.ax
         self.timeline_keys = self.timeline.keys

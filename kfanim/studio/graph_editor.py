@@ -68,7 +68,7 @@ class GraphEditor:
         if tuple(np.round(ax.get_xlim(), 9)) != tuple(np.round((-pad, duration + pad), 9)):
             ax.set_xlim(-pad, duration + pad)
             changed = True
-        title = f"Graph editor: {track.name}, {track.interpolation}"
+        title = f"{track.name} ({track.interpolation})"  # the legend needs the rest of the line
         if ax.get_title(loc="left") != title or refit:
             self._label(track, title)
             ax.set_ylim(*plot.padded_limits(*_range(curves, keys), margin=0.15))
@@ -79,22 +79,25 @@ class GraphEditor:
 
     def _label(self, track, title: str) -> None:
         ax = self.ax
-        ax.set_title(title, loc="left", fontsize=9)
+        fig = ax.figure
+        px = plot.TEXT_PX  # readable on a projector: 11 px and more on the canvas
+        ax.set_title(title, loc="left", fontsize=plot.points(px["title"], fig))
         unit = "angle (deg)" if track.kind == "orientation" else "value"
-        ax.set_ylabel(unit, fontsize=8)
-        ax.set_xlabel("time (s)", fontsize=8)
+        ax.set_ylabel(unit, fontsize=plot.points(px["label"], fig))
+        ax.set_xlabel("time (s)", fontsize=plot.points(px["label"], fig))
         labels = component_labels(track)
         ax.legend(
             self.curve_lines[: track.dimension],
             labels,
             loc="lower right",
             bbox_to_anchor=(1.0, 1.0),
-            fontsize=7,
+            fontsize=plot.points(px["legend"], fig),
             ncols=len(labels),
             frameon=False,
             borderaxespad=0.1,
             handlelength=1.5,
         )
+        plot.readable_text(fig)  # the tick labels matplotlib makes anew
 
     def show_selected(self, animation, selected, track_name: str) -> None:
         """Ring the selected key's components if it is a key of the track shown."""

@@ -13,6 +13,7 @@ import functools
 from contextlib import contextmanager
 
 import ipywidgets as widgets
+import matplotlib.transforms
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -76,6 +77,24 @@ def ring(ax, markersize: float = 12):
     """A black ring around the chosen key."""
     style = {"markerfacecolor": "none", "markeredgecolor": "black", "zorder": 6}
     return empty_line(ax, "o", markersize=markersize, **style)
+
+
+def legend_below(ax, ncols: int, gap_px: float = 4.0):
+    """A legend centred under ``ax``, below its x tick labels and x label (measured, in
+    pixels, so it stays clear of them when the axes move or the figure grows): a legend
+    inside the axes would cover the curve and the points a student drags."""
+    figure = ax.figure
+    renderer = figure.canvas.get_renderer()
+    below = ax.xaxis.get_tightbbox(renderer)
+    drop = (ax.bbox.y0 - below.y0 if below is not None else 0.0) + gap_px
+    under = matplotlib.transforms.ScaledTranslation(0.0, -drop / figure.dpi, figure.dpi_scale_trans)
+    return ax.legend(
+        loc="upper center",
+        bbox_to_anchor=(0.5, 0.0),
+        bbox_transform=ax.transAxes + under,
+        borderaxespad=0.0,
+        ncols=ncols,
+    )
 
 
 def room_for_text(figure, pad_px: float = 3.0) -> None:

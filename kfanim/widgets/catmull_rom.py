@@ -1,4 +1,5 @@
-"""Lesson 03, Catmull-Rom and Kochanek-Bartels: tangents by finite differences, uniform or
+"""Lesson 03, Catmull-Rom and Kochanek-Bartels: tangents from the neighbouring keys (the
+quadratic through three keys, and the slide's finite difference for comparison), uniform or
 non-uniform key times, tension, continuity and bias.
 """
 
@@ -22,11 +23,13 @@ __all__ = ["CatmullRomExplorer", "catmull_rom_explorer"]
 
 
 class CatmullRomExplorer(KeyedExplorer):
-    """Catmull-Rom tangents by finite differences, uniform or not, and Kochanek-Bartels.
+    """Catmull-Rom tangents on uniform or non-uniform times, and Kochanek-Bartels.
 
     Arrows: the outgoing tangent after each key and the incoming one before it (equal, so one
-    straight line, unless continuity != 0); dashed: the chord ``P_{i-1} P_{i+1}`` whose slope
-    the Catmull-Rom tangent copies. A slider (or the mouse) moves one key's time; sliders set
+    straight line, unless continuity != 0): the derivative at the key of the quadratic through
+    it and its two neighbours. Thin dashed: the chord ``P_{i-1} P_{i+1}``, whose slope is the
+    slide's finite-difference tangent; dashed orange (non-uniform times only): the curve with
+    those finite-difference tangents. A slider (or the mouse) moves one key's time; sliders set
     tension, continuity and bias for all keys. Below: velocity (continuous: C1) and
     acceleration (jumps at the keys: not C2).
     """
@@ -77,14 +80,21 @@ class CatmullRomExplorer(KeyedExplorer):
             color=COLORS["reference"],
             linestyle=":",
             linewidth=1.4,
-            label="Catmull-Rom, uniform times",
+            label="uniform times",
         )
         a["reference"] = empty_line(
             ax,
             color=COLORS["reference"],
             linestyle="--",
             linewidth=1.2,
-            label="Catmull-Rom (t = c = b = 0)",
+            label="Catmull-Rom ($\\tau$=c=b=0)",
+        )
+        a["slide"] = empty_line(
+            ax,
+            color=COLORS["segment"],
+            linestyle="--",
+            linewidth=1.2,
+            label="slide's tangents",
         )
         a["chords"] = empty_line(
             ax,
@@ -111,10 +121,10 @@ class CatmullRomExplorer(KeyedExplorer):
         a["selected"] = ring(ax)
         a["label"] = self._caption_text(ax)
         self.figure.legend(
-            handles=[a["curve"], a["chords"], a["reference"], a["uniform"]],
+            handles=[a["curve"], a["chords"], a["slide"], a["reference"], a["uniform"]],
             loc="upper right",
             bbox_to_anchor=(0.985, 0.995),
-            ncols=4,
+            ncols=5,
             fontsize=6.5,
             frameon=False,
         )
@@ -123,6 +133,7 @@ class CatmullRomExplorer(KeyedExplorer):
         return [
             a["uniform"],
             a["reference"],
+            a["slide"],
             a["chords"],
             a["curve"],
             a["outgoing"],
@@ -191,10 +202,18 @@ class CatmullRomExplorer(KeyedExplorer):
     # -- drawing ----------------------------------------------------------------------------
     def caption(self) -> str:
         times, values, k, curve = self.times, self.values, self.key, self.curve
+        before, after = times[k] - times[k - 1], times[k + 1] - times[k]
+        slope_before = (values[k] - values[k - 1]) / before
+        slope_after = (values[k + 1] - values[k]) / after
+        quadratic = curves.catmull_rom_tangents(times, values)[k]
+        slide = curves.catmull_rom_tangents(times, values, tangents="finite-difference")[k]
         text = (
-            f"key {k} at t = {num(times[k], 2)}:  $P'_{{{k}}}$ = ({num(values[k + 1], 2)} - "
+            f"key {k} at t = {num(times[k], 2)}:  $P'_{{{k}}}$ = (h{k}·v{k - 1} + h{k - 1}·v{k})"
+            f" / (h{k - 1} + h{k}) = {num(quadratic)}\n"
+            f"h{k - 1} = {num(before, 2)}, h{k} = {num(after, 2)}, v{k - 1} = {num(slope_before)}, "
+            f"v{k} = {num(slope_after)};  slide: ({num(values[k + 1], 2)} - "
             f"{factor(values[k - 1], 2)}) / ({num(times[k + 1], 2)} - "
-            f"{factor(times[k - 1], 2)}) = {num(curves.catmull_rom_tangents(times, values)[k])}"
+            f"{factor(times[k - 1], 2)}) = {num(slide)}"
         )
         if not self.tension == self.continuity == self.bias == 0.0:
             text += (
@@ -217,8 +236,11 @@ class CatmullRomExplorer(KeyedExplorer):
             a["reference"].set_data(grid, curves.CatmullRom(times, values)(grid))
         uniform = bool(np.allclose(times, self.uniform_times))
         a["uniform"].set_visible(not uniform)
+        a["slide"].set_visible(not uniform)  # on uniform times it is the curve itself
         if not uniform:
             a["uniform"].set_data(grid, curves.CatmullRom(self.uniform_times, values)(grid))
+            slide = curves.CatmullRom(times, values, tangents="finite-difference")
+            a["slide"].set_data(grid, slide(grid))
         chords = np.full((3 * (times.size - 2), 2), np.nan)
         chords[0::3] = np.column_stack([times[:-2], values[:-2]])
         chords[1::3] = np.column_stack([times[2:], values[2:]])
@@ -250,5 +272,5 @@ def catmull_rom_explorer(
     values: ArrayLike = (0.0, 1.8, 0.9, 2.6, 0.6, 1.4),
     key: int = 2,
 ) -> CatmullRomExplorer:
-    """Catmull-Rom with finite-difference tangents; move a key's time; Kochanek-Bartels."""
+    """Catmull-Rom (and the slide's finite-difference tangents); move a key's time; KB."""
     return CatmullRomExplorer(times, values, key)

@@ -15,8 +15,17 @@ from .. import curves, plot
 from .._validate import check_choice, check_parameter
 from ..plot import COLORS, LEVEL_COLORS
 from ._drag import drag_control_points
-from ._figure import SAMPLES, FigureExplorer, callback, empty_line, planar
-from ._layout import Grid, Panel, arrange, float_slider, int_slider, num, place
+from ._figure import SAMPLES, FigureExplorer, callback, empty_line, legend_below, planar
+from ._layout import (
+    Grid,
+    Panel,
+    arrange,
+    float_slider,
+    int_slider,
+    num,
+    place,
+    toggle_buttons,
+)
 
 __all__ = [
     "PolynomialExplorer",
@@ -68,10 +77,8 @@ class PolynomialExplorer(FigureExplorer):
         with plot.lesson_style():
             moving = self._build()
         count_slider = int_slider("number of keys", self.count, 2, max_count)
-        spacing_buttons = widgets.ToggleButtons(
-            options=[("equally spaced", "equal"), ("Chebyshev", "chebyshev")],
-            value=spacing,
-            style={"button_width": "110px"},
+        spacing_buttons = toggle_buttons(
+            [("equally spaced", "equal"), ("Chebyshev", "chebyshev")], spacing
         )
         self._control("count", count_slider, self._on_change)
         self._control("spacing", spacing_buttons, self._on_change)
@@ -253,8 +260,8 @@ class BezierExplorer(FigureExplorer):
             )
         a["point"] = empty_line(ax, "o", color=COLORS["key"], markersize=8, zorder=6, label="P(u)")
         a["label"] = self._caption_text(ax, 0.01, 0.99)
-        ax.legend(loc="lower right", fontsize=6.5)
         self._fit_plane(ax)
+        legend_below(ax, ncols=3)
         for i in range(degree + 1):
             basis.plot(
                 self.grid,
@@ -439,7 +446,7 @@ class BSplineExplorer(FigureExplorer):
         a["knot_points"] = empty_line(
             ax, "D", color="black", markersize=4, zorder=5, label="P(knot)"
         )
-        ax.legend(loc="lower right", fontsize=6.5)
+        legend_below(ax, ncols=3)
         a["basis"] = [
             empty_line(basis, linewidth=1.2, color=plot.basis_color(i, count)) for i in range(count)
         ]
@@ -475,11 +482,7 @@ class BSplineExplorer(FigureExplorer):
     def _build_controls(self) -> list:
         count = self.points.shape[0]
         degree = int_slider("degree p", self.degree, 1, min(5, count - 1))
-        mode = widgets.ToggleButtons(
-            options=[("clamped uniform", "uniform"), ("move a knot", "moved")],
-            value=self.mode,
-            style={"button_width": "110px"},
-        )
+        mode = toggle_buttons([("clamped uniform", "uniform"), ("move a knot", "moved")], self.mode)
         knot = float_slider("inner knot", self.knot_value, 0.0, 1.0, 0.01)
         knot.disabled = True
         self._control("degree", degree, self._on_change)

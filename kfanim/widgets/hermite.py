@@ -80,7 +80,7 @@ class HermiteExplorer(KeyedExplorer):
         2,
         heights=(2.0, 0.9, 0.9),
         widths=(1.55, 1.0),
-        hspace=0.5,
+        hspace=0.62,  # the basis panel's x label "u" clear of the title below it
         wspace=0.28,
         left=0.07,
         right=0.98,
@@ -134,9 +134,12 @@ class HermiteExplorer(KeyedExplorer):
         basis = curves.hermite_basis(u)
         for k in range(4):
             basis_ax.plot(u, basis[:, k], color=BASIS_COLORS[k], label=f"$H_{k}$")
-        basis_ax.legend(loc="center right", ncols=1, handlelength=1.2)
+        # outside, right of the panel: inside it covers H0..H3 wherever it goes
+        basis_ax.legend(
+            loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, handlelength=1.2
+        )
         basis_ax.set_xlim(-0.03, 1.03)
-        basis_ax.set_ylim(-0.25, 1.1)
+        basis_ax.set_ylim(-0.2, 1.1)  # min H2 = -4/27; no tick at the corner by x's 0.00
         a["u_cursor"] = basis_ax.axvline(self.u, color=COLORS["cursor"], linewidth=1)
         a["basis_dots"] = basis_ax.scatter(np.zeros(4), np.zeros(4), c=BASIS_COLORS, s=28, zorder=5)
         colors = [*BASIS_COLORS, "#333333"]

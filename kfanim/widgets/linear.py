@@ -11,7 +11,15 @@ from numpy.typing import ArrayLike
 from .. import curves, plot
 from .._validate import check_parameter
 from ..plot import COLORS
-from ._figure import SAMPLES, FigureExplorer, callback, empty_line, one_dimensional, planar
+from ._figure import (
+    SAMPLES,
+    FigureExplorer,
+    callback,
+    empty_line,
+    legend_below,
+    one_dimensional,
+    planar,
+)
 from ._layout import Grid, Panel, arrange, factor, float_slider, num, place
 
 __all__ = ["LinearExplorer", "linear_explorer"]
@@ -101,7 +109,7 @@ class LinearExplorer(FigureExplorer):
             labels=("dx/dt", "dy/dt"),
             key_times=times,
         )
-        vel2.legend(loc="upper right", ncols=2)
+        legend_below(vel2, ncols=2)  # inside, it covers dy/dt
         samples = plot.PiecewiseSamples(times, SAMPLES)
         self.vel1.set_data(
             samples.gapped_times, samples.gapped(self.line1.derivative(samples.times))

@@ -47,14 +47,7 @@ ANGLE_SLIDERS_JS = """() => {
 @pytest.mark.parametrize(
     "notebook",
     [
-        pytest.param(
-            "04_global_methods",
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="global_curves.py: ToggleButtons of 110 px cut 'equally spaced' (118 px "
-                "here) and 'clamped uniform' (130 px); use _layout.toggle_buttons",
-            ),
-        ),
+        "04_global_methods",
         "05_rotation_matrices",
         "06_matrix_interpolation",
         "07_fixed_and_euler_angles",
