@@ -71,12 +71,16 @@ bench: $(STAMP)
 
 app: $(STAMP)
 	@echo "The Keyframe Studio: http://$(IP):$(APP_PORT)/"
-	$(BIN)/voila notebooks/studio.ipynb --no-browser --port=$(APP_PORT) --Voila.ip=$(IP)
+	$(BIN)/python -m kfanim.nodelay voila notebooks/studio.ipynb --no-browser --port=$(APP_PORT) \
+		--Voila.ip=$(IP)
 
 # The environment: created once, re-installed when pyproject.toml is newer than the stamp.
 $(STAMP): pyproject.toml | system
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -e '.[$(EXTRAS)]'
+	@# the kfanim.nodelay server extension (an editable install skips data-files)
+	install -D -m 644 jupyter-config/jupyter_server_config.d/kfanim.json \
+		$(VENV)/etc/jupyter/jupyter_server_config.d/kfanim.json
 	@touch $@
 
 # System prerequisites of a fresh Debian machine (checked on every run; it takes milliseconds).

@@ -450,8 +450,13 @@ def _running_voila(harness, root: Path, home: Path):
     """Voila serving ``root``'s notebooks/studio.ipynb on a free port (as the browser tests'
     ``voila`` fixture does)."""
     port = harness.free_port()
+    # As `make app` serves it: through kfanim.nodelay where the checkout has it (an older one
+    # may not: it is then measured as it was).
+    has_launcher = (root / "kfanim" / "nodelay.py").exists()
+    module = ["-m", "kfanim.nodelay", "voila"] if has_launcher else ["-m", "voila"]
     command = [
-        sys.executable, "-m", "voila", "notebooks/studio.ipynb", "--no-browser",
+        sys.executable, *module,
+        "notebooks/studio.ipynb", "--no-browser",
         f"--port={port}", "--Voila.ip=127.0.0.1", "--Voila.port_retries=0",
     ]  # fmt: skip
     log = home / "voila.log"

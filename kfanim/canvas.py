@@ -34,6 +34,7 @@ alone only for a frame that asked for it (``"ack": true``: the kernel waits for 
 
 from __future__ import annotations
 
+import asyncio
 import io
 import threading
 import time
@@ -151,6 +152,14 @@ class FrameCanvas(anywidget.AnyWidget):
         super().__init__(width=int(width), height=int(height), **kwargs)
         self.mime, self.quality = mime, int(quality)
         self._frame_lock = threading.RLock()
+        # In a kernel, frames are sent from the event loop, after the message being handled
+        # (measured in JupyterLab: a frame sent while the kernel is inside a comm handler
+        # reached the page ~30 ms later than one sent from a loop callback, 3-4 ms).
+        try:
+            self._loop: asyncio.AbstractEventLoop | None = asyncio.get_running_loop()
+        except RuntimeError:  # no running loop (a script, the tests): send at once
+            self._loop = None
+        self._flush_scheduled = False
         self._frame: np.ndarray | None = None  # the newest picture pushed
         self._shown: np.ndarray | None = None  # what the browser has (None: send a full frame)
         self._dirty = False
@@ -177,6 +186,16 @@ class FrameCanvas(anywidget.AnyWidget):
         with self._frame_lock:
             self._frame = snapshot
             self._dirty = True
+            if self._loop is None or self._loop.is_closed():
+                self._send_if_ready()
+            elif not self._flush_scheduled:
+                self._flush_scheduled = True
+                self._loop.call_soon_threadsafe(self._flush)
+
+    def _flush(self) -> None:
+        """The event loop's turn: send the newest picture if the page is ready for it."""
+        with self._frame_lock:
+            self._flush_scheduled = False
             self._send_if_ready()
 
     def _send_if_ready(self) -> None:
