@@ -445,8 +445,8 @@ class Track:
         if clash.size:
             other = int(clash[0]) + (int(clash[0]) >= index)
             raise KeyframeError(
-                f"track {self._name!r}: time = {time!r} is the time of key {other} "
-                f"({_num(times[other])}); two keys cannot share a time",
+                f"track {self._name!r}: time = {time!r} is already the time of another key "
+                f"(the one at t = {_num(times[other])}); two keys cannot share a time",
                 source=f"track {self._name!r}",
                 field="time",
             )

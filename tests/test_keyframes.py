@@ -480,7 +480,10 @@ def test_with_interpolation_keeps_valid_options():
         (lambda t: t.with_key(np.nan, [1.0, 2.0, 3.0]), r"time must be one finite number"),
         (lambda t: t.with_key(1.0, [1.0, np.nan, 3.0]), r"value\[1\] = nan is not finite"),
         (lambda t: t.without_key(6), r"index = 6 is not a key index; the track has 6 keys"),
-        (lambda t: t.with_key_moved(0, 1.1), r"time = 1.1 is the time of key 2"),
+        (
+            lambda t: t.with_key_moved(0, 1.1),
+            r"time = 1.1 is already the time of another key \(the one at t = 1.1\)",
+        ),
         (lambda t: t.with_interpolation("spline"), r"interpolation = 'spline' is not known"),
         (lambda t: t.with_interpolation("bspline", degree=9), r"options.degree = 9 needs"),
         (lambda t: t.with_interpolation("linear", tension=1), r"unknown key 'tension'"),

@@ -171,7 +171,8 @@ def test_key_time_field_moves_the_key(studio):
     [
         (
             lambda s, t: setattr(s.key_time, "value", float(t.times[3])),
-            r"track 'position': time = .* is the time of key 3 .*two keys cannot share a time",
+            r"track 'position': time = .* is already the time of another key "
+            r"\(the one at t = .*\); two keys cannot share a time",
         ),
         (
             lambda s, t: setattr(s.key_time, "value", -1.0),
@@ -237,14 +238,32 @@ def test_dragging_a_key_in_the_graph_editor_changes_its_time_and_value(studio):
     t0, y0 = float(track.times[4]), float(track.values[4, 1])
     press(studio, studio.graph_ax, t0, y0)
     assert studio.selected == ("position", 4)
-    press(studio, studio.graph_ax, t0 + 0.1, y0 + 0.5, "motion_notify_event")
-    press(studio, studio.graph_ax, t0 + 0.1, y0 + 0.5, "button_release_event")
+    target = y0 + 0.5 * (studio.graph_ax.get_ylim()[1] - y0)  # inside the graph
+    press(studio, studio.graph_ax, t0 + 0.1, target, "motion_notify_event")
+    press(studio, studio.graph_ax, t0 + 0.1, target, "button_release_event")
     moved = studio.animation["position"]
     assert moved.times[4] == pytest.approx(round((t0 + 0.1) * 30) / 30)
-    assert moved.values[4, 1] == pytest.approx(y0 + 0.5, abs=2e-3)
+    assert moved.values[4, 1] == pytest.approx(target, abs=2e-3)
     np.testing.assert_array_equal(moved.values[4, [0, 2]], track.values[4, [0, 2]])
     assert studio.last_error is None
     assert studio._drag is None
+
+
+def test_a_graph_key_dragged_past_the_top_stays_at_the_edge_and_the_limits_refit_after(studio):
+    """While a key is dragged the graph's limits stay put (the key stays under the pointer);
+    past the edge it is held at the edge; after the release the graph fits the new values."""
+    studio.figure.canvas.draw()
+    track = studio.animation["position"]
+    t0, y0 = float(track.times[4]), float(track.values[4, 1])
+    press(studio, studio.graph_ax, t0, y0)
+    low, high = studio.graph_ax.get_ylim()
+    for y in np.linspace(y0, high + 3.0 * (high - low), 12):  # far past the top
+        press(studio, studio.graph_ax, t0, y, "motion_notify_event")
+        assert studio.graph_ax.get_ylim() == (low, high)
+    held = float(studio.animation["position"].values[4, 1])
+    assert held == pytest.approx(high, abs=0.01 * (high - low))
+    press(studio, studio.graph_ax, t0, high, "button_release_event")
+    assert studio._drag is None and studio.graph_ax.get_ylim()[1] > held
 
 
 def test_dragging_a_key_on_the_timeline_moves_it_in_time(studio):

@@ -526,3 +526,26 @@ def test_fit_limits_make_room_for_data_at_an_edge():
     assert plot.fit_limits(ax, y=[0.2, 0.99])  # a marker at 0.99 would be cut at the top
     low, high = ax.get_ylim()
     assert low == 0.0 and high >= 0.99 + 0.06
+
+
+# -- controls moved in the page ---------------------------------------------------------------
+def _from_page(widget, value) -> None:
+    """What ipywidgets does with a value the page sent: set it under the property lock."""
+    widget.set_state({"value": value})
+
+
+def test_a_slider_value_sent_back_rounded_by_the_page_is_not_an_edit():
+    """The kernel shows a dragged key's time (2.1396) on a 0.01-step slider; the page rounds it
+    and sends 2.14 back: the key stays where the drag put it, and a real step still counts."""
+    from kfanim import widgets as kw
+
+    explorer = kw.catmull_rom_explorer()
+    key, slider = explorer.key, explorer.controls["time"]
+    shown = float(explorer.times[key]) + 0.0004  # where a drag left the key
+    explorer._move_key(key, shown, float(explorer.values[key]))
+    explorer._show_key()  # as a drag does: the slider shows the key's time
+    assert explorer.times[key] == pytest.approx(shown) and slider.value == pytest.approx(shown)
+    _from_page(slider, round(shown, 2))  # the echo
+    assert explorer.times[key] == pytest.approx(shown)
+    _from_page(slider, round(shown, 2) + slider.step)  # a student's step
+    assert explorer.times[key] == pytest.approx(round(shown, 2) + slider.step)

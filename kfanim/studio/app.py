@@ -26,6 +26,7 @@ from .files import (
     read_mesh,
 )
 from .graph_editor import GraphEditor
+from .mouse import MouseEditing
 from .render import RenderControls, render_outcome
 from .state import (
     COMPONENT_COLORS,
@@ -42,14 +43,13 @@ from .state import (
     from_display,
     last_frame,
     row_value,
-    snap_time,
     to_display,
 )
 from .timeline import Timeline
 from .viewer import SceneView
 
 
-class Studio(FramePlayer, Explorer):
+class Studio(MouseEditing, FramePlayer, Explorer):
     """The Keyframe Studio (see ``kfanim.studio``). Display it as a cell's last expression.
 
     Attributes a script or a test may use: ``animation`` (the current, immutable Animation),
@@ -745,53 +745,6 @@ class Studio(FramePlayer, Explorer):
     @guarded
     def _on_cancel_render(self, _button) -> None:
         self.renderer.cancel()
-
-    # -- mouse on the timeline and the graph editor ---------------------------------------
-    @in_scene_thread
-    @guarded
-    def _on_press(self, event) -> None:
-        if event.button != 1 or event.inaxes is None or event.xdata is None:
-            return
-        if event.inaxes is self.timeline.ax:
-            hit = self.timeline.pick(self.animation, event, self.PICK_PIXELS)
-            if hit is not None:
-                self.select_key(*hit)
-                self._drag = ("timeline", None)
-                return
-        elif event.inaxes is self.graph.ax:
-            hit = self.graph.pick(self.track, event, self.PICK_PIXELS)
-            if hit is not None:
-                self.select_key(self.track_name, hit[0])
-                self._drag = ("graph", hit[1])
-                return
-        self.set_time(snap_time(event.xdata, self.animation.fps))
-
-    @in_scene_thread
-    @guarded
-    def _on_motion(self, event) -> None:
-        if self._drag is None or event.xdata is None or self.selected is None:
-            return
-        where, component = self._drag
-        axes = self.timeline.ax if where == "timeline" else self.graph.ax
-        if event.inaxes is not axes:
-            return
-        time = snap_time(event.xdata, self.animation.fps)
-        track, index = self._selected_track()
-        if where == "timeline":
-            if abs(time - float(track.times[index])) > 1e-12:
-                self.move_key(time=time)
-            return
-        shown = to_display(track, track.values[index]).copy()
-        shown[component] = round(float(event.ydata), 4)
-        self.move_key(time=time, value=from_display(track, shown))
-
-    @in_scene_thread
-    @guarded
-    def _on_release(self, event) -> None:
-        if self._drag is None:
-            return
-        self._drag = None
-        self._refresh(full=True)
 
     # -- the static picture ---------------------------------------------------------------
     def snapshot_png(self) -> bytes:

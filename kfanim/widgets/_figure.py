@@ -129,6 +129,17 @@ def room_for_text(figure, pad_px: float = 3.0) -> None:
 # -- the common frame ---------------------------------------------------------------------
 
 
+def _is_rounding_echo(widget, new, shown) -> bool:
+    """True when a float slider's new value is the value the kernel just showed, rounded to the
+    slider's step by the page (not a student's move, which is at least one step)."""
+    if not isinstance(widget, widgets.FloatSlider):
+        return False
+    try:
+        return abs(float(new) - float(shown)) <= 0.5 * float(widget.step) + 1e-12
+    except (TypeError, ValueError):
+        return False
+
+
 class FigureExplorer(Explorer):
     """One figure, its Blitter, named controls and artists, and a way to set controls quietly."""
 
@@ -158,7 +169,14 @@ class FigureExplorer(Explorer):
 
     def _control(self, name: str, widget: widgets.Widget, handler) -> widgets.Widget:
         self.controls[name] = widget
-        widget.observe(handler, names="value")
+
+        def on_value(change) -> None:
+            shown, widget._kfanim_shown = getattr(widget, "_kfanim_shown", None), None
+            if shown is not None and _is_rounding_echo(widget, change["new"], shown):
+                return  # the page sent back what the kernel showed, rounded to its step
+            handler(change)
+
+        widget.observe(on_value, names="value")
         return widget
 
     def _show_on(self, name: str, value) -> None:
@@ -171,6 +189,8 @@ class FigureExplorer(Explorer):
                 if value > widget.max:
                     widget.max = value
             widget.value = value
+        # A slider shows values on its step: the page rounds this one and sends it back.
+        widget._kfanim_shown = value
 
     def _finish(self, moving, rows) -> None:
         """Create the Blitter and the view, then draw the first state (a full draw)."""

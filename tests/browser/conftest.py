@@ -213,7 +213,9 @@ def voila(chromium_path, tmp_path_factory) -> Iterator[Server]:
     home = tmp_path_factory.mktemp("voila")
     port = free_port()
     command = [
-        sys.executable, "-m", "kfanim.nodelay", "voila", str(notebook.relative_to(REPO)), "--no-browser",
+        # as `make app` serves it: through kfanim.nodelay (websockets without Nagle's delay)
+        sys.executable, "-m", "kfanim.nodelay", "voila", str(notebook.relative_to(REPO)),
+        "--no-browser",
         f"--port={port}", "--Voila.ip=127.0.0.1", "--Voila.port_retries=0",
         "--VoilaConfiguration.show_tracebacks=True",
     ]  # fmt: skip

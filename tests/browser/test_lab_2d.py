@@ -383,8 +383,6 @@ def test_lesson_03_catmull_rom_keys_follow_and_refusals_show(page, jupyterlab, s
     assert message(explorer) == ""
 
     # 5. key 2 dragged right past key 3: refused with its reason; key 2 stays before key 3.
-    # (In one move: after a good move the page echoes the "its time" slider and that counts
-    # as an edit, which clears the message; see the xfail test below.)
     times = ask(page, "_e.times")
     start = at(canvas, ask(page, key_expressions("curve", KEYS, 2)[1]))
     past = at(
@@ -528,16 +526,6 @@ def test_lesson_04_global_explorers_follow_the_student(page, jupyterlab, shots):
 
 
 @needs("03_catmull_rom")
-@pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "a slider echo becomes an edit: while a key is dragged, the explorer shows the key's "
-        "time on the 'its time' FloatSlider (kfanim/widgets/_keys.py _show_key -> "
-        "_figure.py _show_on); the page's slider rounds it to its 0.01 step and sends it back, "
-        "and CatmullRomExplorer._on_time moves the key there: the key jumps to the rounded "
-        "time (and back to stale ones during a drag), and a refusal's message is cleared"
-    ),
-)
 def test_lesson_03_a_held_key_stays_where_the_pointer_put_it(page, jupyterlab, shots):
     """Drag key 2 by (13, 7) px and hold it: its time and value are the ones the last pointer
     move gave it (recorded on the kernel side as the drag hands them to the explorer), not the

@@ -18,7 +18,6 @@ import re
 import time
 
 import numpy as np
-import pytest
 
 from .conftest import FIGURE, canvas_pixels, frames_drawn, wait_until_stable
 from .test_voila_studio import voila_errors
@@ -235,7 +234,7 @@ def test_studio_timeline_and_graph_editor_keys_follow_the_mouse(voila, page, sho
     assert wait_for(page, lambda: key_time(studio) == left_at), key_time(studio)
     assert "throttle key 4 of 6" in key_label(studio)
     text = message(studio)
-    assert re.search(r"time = 1(\.0)? is the time of key", text), text
+    assert re.search(r"time = 1(\.0)? is already the time of another key", text), text
 
     # -- the graph editor on the throttle track: value up and down, time left and right
     studio.locator(".widget-dropdown select").first.select_option(label="throttle")
@@ -289,16 +288,11 @@ def test_studio_timeline_and_graph_editor_keys_follow_the_mouse(voila, page, sho
     assert voila_errors(page, uncaught) == []
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "the Studio numbers keys from 1 ('throttle key 2 of 6' is the key at t = 1.0, and the "
-        "message starts 'move key 4 of throttle'), but a refused time names the other key by "
-        "its 0-based index from kfanim/keyframes.py Track.with_key_moved: 'time = 1.0 is the "
-        "time of key 1 (1.0)'"
-    ),
-)
-def test_studio_refusal_names_the_other_key_as_the_studio_numbers_it(voila, page, shots):
+def test_studio_refusal_names_the_other_key_by_its_time_not_a_number_of_another_scheme(
+    voila, page, shots
+):
+    """The Studio numbers keys from 1 ("key 4 of 6"), the lessons from 0: a refusal names the
+    other key by its time, which both read the same way."""
     studio, figure, uncaught = open_studio(page, voila)
     step_frames(page, studio, 10)  # the time cursor off the keys at t = 0
     settle(page, figure)
@@ -313,7 +307,9 @@ def test_studio_refusal_names_the_other_key_as_the_studio_numbers_it(voila, page
     time_field.press("Enter")
     assert wait_for(page, lambda: "two keys cannot share a time" in message(studio))
     shots.take(page, "refused")
-    assert re.search(r"is the time of key 2\b", message(studio)), message(studio)
+    text = message(studio)
+    assert f"is already the time of another key (the one at t = {other:g})" in text, text
+    assert not re.search(r"time of key \d", text), text
 
 
 def graph_top(canvas) -> float:
@@ -326,17 +322,6 @@ def graph_top(canvas) -> float:
     return float(start + np.flatnonzero(dark[start:, column])[0])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "the graph editor refits its value axis on every move of a drag "
-        "(kfanim/studio/graph_editor.py GraphEditor.fit -> plot.fit_limits, called through "
-        "Studio.move_key while dragging): a key dragged up to the top edge grows the axis "
-        "under the pointer and falls behind it (leaves the graph at about 1.57 with the axis "
-        "top near 2.1) instead of staying under the pointer, as kfanim/widgets/_drag.py does "
-        "by freezing the limits during a drag"
-    ),
-)
 def test_studio_graph_key_dragged_to_the_top_stays_under_the_pointer(voila, page, shots):
     studio, figure, uncaught = open_studio(page, voila)
     step_frames(page, studio, 10)  # the time cursor off the keys at t = 0
