@@ -36,6 +36,7 @@ __all__ = [
     "hermite_basis_figure",
     "tangent_length_figure",
     "catmull_rom_figure",
+    "tangent_rules_figure",
     "runge_figure",
     "de_casteljau_figure",
     "continuity_figure",
@@ -335,6 +336,27 @@ def de_casteljau_figure(points: ArrayLike, u: float = 0.4) -> Figure:
             loc="upper left",
             bbox_to_anchor=(1.02, 1.0),
         )  # beside the construction
+    return fig
+
+
+def tangent_rules_figure(times: ArrayLike, values: ArrayLike) -> Figure:
+    """Catmull-Rom on the same keys with the two tangent rules of lesson 03: the quadratic
+    (Barry-Goldman) tangent and the slide's finite-difference one."""
+    curves = _curves()
+    times = np.asarray(times, dtype=float)
+    values = np.asarray(values, dtype=float)
+    grid = np.linspace(times[0], times[-1], 400)
+    quadratic = curves.CatmullRom(times, values)
+    finite = curves.CatmullRom(times, values, tangents="finite-difference")
+    with lesson_style():
+        fig = _static_figure((7.0, 3.2))
+        ax = fig.subplots()
+        ax.plot(grid, quadratic(grid), color=COLORS["curve"], label="quadratic tangents")
+        ax.plot(grid, finite(grid), "--", color=COLORS["segment"],
+                label="finite-difference tangents (slide)")  # fmt: skip
+        ax.plot(times, values, "o", color=COLORS["key"], label="keys", zorder=3)
+        style_axes(ax, "Catmull-Rom on non-uniform times: two tangent rules", "time t", "P(t)")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     return fig
 
 

@@ -33,6 +33,7 @@ _FIGURES = (
     "hermite_basis_figure",
     "tangent_length_figure",
     "catmull_rom_figure",
+    "tangent_rules_figure",
     "runge_figure",
     "de_casteljau_figure",
     "continuity_figure",
@@ -52,6 +53,7 @@ __all__ = [
     "readable_text",
     "TEXT_PX",
     "padded_limits",
+    "limits_frozen",
     "fit_limits",
     "set_limits",
     "PiecewiseSamples",
@@ -294,6 +296,11 @@ def freeze_limits(ax: Axes, frozen: bool = True) -> None:
     ``frozen``: ``fit_limits`` and ``set_limits`` leave them alone, so the mapping from
     pixels to data stays put under a dragging pointer (``kfanim.widgets._drag``)."""
     ax._kfanim_frozen = bool(frozen)
+
+
+def limits_frozen(ax: Axes) -> bool:
+    """True while ``freeze_limits(ax)`` holds (a drag on ``ax`` is going on)."""
+    return bool(getattr(ax, "_kfanim_frozen", False))
 
 
 def _limits_frozen(ax: Axes, axis: str) -> bool:

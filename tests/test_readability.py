@@ -44,6 +44,9 @@ STATIC = {
     "catmull_rom_figure": lambda: figures.catmull_rom_figure(
         np.arange(6.0), [0.0, 1.8, 0.9, 2.6, 0.6, 1.4]
     ),
+    "tangent_rules_figure": lambda: figures.tangent_rules_figure(
+        [0.0, 1.0, 2.6, 3.0, 4.0, 5.0], [0.0, 1.8, 0.9, 2.6, 0.6, 1.4]
+    ),
     "continuity_figure": lambda: figures.continuity_figure(
         np.arange(6.0), [0.0, 1.8, 0.9, 2.6, 0.6, 1.4]
     ),

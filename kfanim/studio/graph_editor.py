@@ -71,7 +71,8 @@ class GraphEditor:
         title = f"{track.name} ({track.interpolation})"  # the legend needs the rest of the line
         if ax.get_title(loc="left") != title or refit:
             self._label(track, title)
-            ax.set_ylim(*plot.padded_limits(*_range(curves, keys), margin=0.15))
+            if not plot.limits_frozen(ax):  # a key being dragged keeps the limits it had
+                ax.set_ylim(*plot.padded_limits(*_range(curves, keys), margin=0.15))
             changed = True
         elif plot.fit_limits(ax, y=np.concatenate([curves.ravel(), keys.ravel()])):
             changed = True

@@ -130,14 +130,24 @@ def room_for_text(figure, pad_px: float = 3.0) -> None:
 
 
 def _is_rounding_echo(widget, new, shown) -> bool:
-    """True when a float slider's new value is the value the kernel just showed, rounded to the
-    slider's step by the page (not a student's move, which is at least one step)."""
+    """True when a float slider's new value is the value the kernel just showed, rounded by the
+    page to the slider's step: ``shown`` lies between steps, ``new`` is the step nearest to it.
+    (A student's move is at least one step; a typed value off the steps is not a rounding.)"""
     if not isinstance(widget, widgets.FloatSlider):
         return False
     try:
-        return abs(float(new) - float(shown)) <= 0.5 * float(widget.step) + 1e-12
+        step, low = float(widget.step), float(widget.min)
+        new, shown = float(new), float(shown)
     except (TypeError, ValueError):
         return False
+    if not (step > 0 and np.isfinite([step, low, new, shown]).all()):
+        return False
+
+    def on_grid(value: float) -> bool:
+        steps = (value - low) / step
+        return abs(steps - round(steps)) <= 1e-6
+
+    return on_grid(new) and not on_grid(shown) and abs(new - shown) <= 0.5 * step + 1e-12
 
 
 class FigureExplorer(Explorer):
