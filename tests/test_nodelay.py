@@ -50,10 +50,19 @@ def _server_socket_nodelay() -> tuple[bool, bool]:
     return seen["server"], seen["client"]
 
 
+def test_tornado_leaves_nagle_on_by_default_which_is_what_the_extension_changes():
+    """In a fresh interpreter (this process may have enabled it already)."""
+    code = (
+        "import sys; sys.path.insert(0, {!r}); import test_nodelay as t; "
+        "print(t._server_socket_nodelay())"
+    ).format(str(REPO / "tests"))
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            timeout=60, cwd=REPO)  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "(False, False)"
+
+
 def test_enable_turns_nagle_off_for_every_websocket_and_is_idempotent():
-    if not nodelay.enabled():
-        # tornado's own default, which the extension exists to change
-        assert _server_socket_nodelay() == (False, False)
     nodelay.enable()
     nodelay.enable()
     assert nodelay.enabled()
