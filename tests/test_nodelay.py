@@ -12,6 +12,7 @@ import asyncio
 import json
 import subprocess
 import sys
+import threading
 from pathlib import Path
 
 import pytest
@@ -46,7 +47,20 @@ def _server_socket_nodelay() -> tuple[bool, bool]:
         client.close()
         server.stop()
 
-    asyncio.run(run())
+    # in a thread of its own: this process may already run an event loop (Playwright's)
+    failure: list[BaseException] = []
+
+    def in_thread():
+        try:
+            asyncio.run(run())
+        except BaseException as error:  # noqa: BLE001 - reported below
+            failure.append(error)
+
+    thread = threading.Thread(target=in_thread)
+    thread.start()
+    thread.join(60)
+    if failure:
+        raise failure[0]
     return seen["server"], seen["client"]
 
 

@@ -9,7 +9,9 @@ and blits (``kfanim.plot.Blitter``); only a change of axis limits costs a full r
 from __future__ import annotations
 
 import base64
+import collections
 import functools
+import time
 from contextlib import contextmanager
 
 import ipywidgets as widgets
@@ -129,6 +131,9 @@ def room_for_text(figure, pad_px: float = 3.0) -> None:
 # -- the common frame ---------------------------------------------------------------------
 
 
+ECHO_SECONDS = 2.0  # how long a value shown on a slider may come back rounded from the page
+
+
 def _is_rounding_echo(widget, new, shown) -> bool:
     """True when a float slider's new value is the value the kernel just showed, rounded by the
     page to the slider's step: ``shown`` lies between steps, ``new`` is the step nearest to it.
@@ -181,8 +186,9 @@ class FigureExplorer(Explorer):
         self.controls[name] = widget
 
         def on_value(change) -> None:
-            shown, widget._kfanim_shown = getattr(widget, "_kfanim_shown", None), None
-            if shown is not None and _is_rounding_echo(widget, change["new"], shown):
+            now = time.monotonic()
+            shown = [v for v, at in getattr(widget, "_kfanim_shown", ()) if now - at < ECHO_SECONDS]
+            if any(_is_rounding_echo(widget, change["new"], value) for value in shown):
                 return  # the page sent back what the kernel showed, rounded to its step
             handler(change)
 
@@ -199,8 +205,12 @@ class FigureExplorer(Explorer):
                 if value > widget.max:
                     widget.max = value
             widget.value = value
-        # A slider shows values on its step: the page rounds this one and sends it back.
-        widget._kfanim_shown = value
+        # A slider shows values on its step: the page rounds this one and sends it back,
+        # possibly after the kernel has shown newer ones (during a drag): remember a few.
+        recent = getattr(widget, "_kfanim_shown", None)
+        if recent is None:
+            recent = widget._kfanim_shown = collections.deque(maxlen=16)
+        recent.append((value, time.monotonic()))
 
     def _finish(self, moving, rows) -> None:
         """Create the Blitter and the view, then draw the first state (a full draw)."""

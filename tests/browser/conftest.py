@@ -56,6 +56,9 @@ CHROMIUM_ARGS = [
 ]
 LAB_SETTINGS = {
     "@jupyterlab/docmanager-extension/plugin": {"autosave": False},
+    # every cell in the page: with windowing, a cell scrolled out of view is not in the DOM,
+    # so an explorer far down a long lesson could not be found (or marked) by the tests
+    "@jupyterlab/notebook-extension/tracker": {"windowingMode": "none"},
     "@jupyterlab/apputils-extension/notification": {"fetchNews": "false"},
 }
 SERVER_START_TIMEOUT = 90.0  # seconds: a cold JupyterLab on a busy 2-core machine is slow
@@ -303,7 +306,22 @@ def open_notebook(page, server: Server, path: str) -> None:
         }""",
         timeout=SERVER_START_TIMEOUT * 1000,
     )
+    # The server keeps a notebook's kernel between tests: a test that opens a notebook an
+    # earlier test ran would find that run's explorers (no longer on the page) first.
+    outputs = "print(len(get_ipython().user_ns.get('Out', {})))"
+    if page.evaluate(KERNEL_EVAL_JS, outputs).strip() != "0":
+        page.evaluate(RESTART_KERNEL_JS)
+        page.wait_for_function(KERNEL_IDLE_JS, timeout=SERVER_START_TIMEOUT * 1000)
     page.evaluate(WATCH_KERNEL_JS)
+
+
+RESTART_KERNEL_JS = """async () => {
+    await window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.restart();
+}"""
+KERNEL_IDLE_JS = """() => {
+    const kernel = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
+    return kernel.connectionStatus === 'connected' && kernel.status === 'idle';
+}"""
 
 
 # Remember every time the kernel dies or restarts: the notebook would then look fine again

@@ -416,13 +416,6 @@ def caption_error(explorer) -> float:
 
 
 @needs("04_global_methods")
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "open: after the notebooks were stored again, one run timed out waiting for the marked "
-        "04 explorer to be visible (.kfanim-under-test); it passed in the runs before"
-    ),
-)
 def test_lesson_04_global_explorers_follow_the_student(page, jupyterlab, shots):
     run_notebook(page, jupyterlab, "04_global_methods")
 
