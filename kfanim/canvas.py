@@ -315,8 +315,7 @@ class FigureWidget(FrameCanvas, FigureCanvasAgg):
 
     def _new_view(self) -> None:
         if self._frame is None:  # drawn before any view existed: hand over the Agg buffer
-            renderer = getattr(self, "_lastKey", None) and self.get_renderer()
-            if renderer is None:
+            if getattr(self, "_lastKey", None) is None:  # never rendered yet
                 FigureCanvasAgg.draw(self)
             self._frame = np.array(self.get_renderer().buffer_rgba(), copy=True)
         super()._new_view()

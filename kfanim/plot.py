@@ -250,10 +250,8 @@ class Blitter:
     def full_redraw(self) -> None:
         """Redraw everything (and cache a new background)."""
         self._background = None
-        if has_frontend(self.figure):
-            self.figure.canvas.draw()
-        else:  # render only; the draw_event still caches the background
-            FigureCanvasAgg.draw(self.figure.canvas)
+        self.figure.canvas.draw()  # the draw_event caches the background; a widget canvas
+        # sends the picture only to a page that shows it
 
     def update(self) -> None:
         """Show the current state of the moving artists with as little drawing as possible."""
