@@ -26,8 +26,8 @@ which swallowed the 3D views' drag-to-turn. Here:
   way: while the kernel handles them, the browser keeps only the newest pointer position.
 
 Protocol (custom messages): kernel -> browser ``{"type": "frame", "seq", "x", "y", "width",
-"height", "mime", "ack"}`` with the encoded picture as buffer, and ``{"type": "done"}`` after
-each input event; browser -> kernel ``{"type": "ready"}`` (a new view: send it a full frame),
+"height", "mime", "ack"}`` with the encoded picture as buffer, and ``{"type": "done", "count"}``
+for each input event taken (``count`` of them, default 1; see ``_queue_event``); browser -> kernel ``{"type": "ready"}`` (a new view: send it a full frame),
 the input events, each with ``"ack"``: the newest frame drawn, and ``{"type": "ack", "seq"}``
 alone only for a frame that asked for it (``"ack": true``: the kernel waits for it).
 """
@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import asyncio
 import io
+import logging
 import threading
 import time
 import zlib
@@ -168,6 +169,9 @@ class FrameCanvas(anywidget.AnyWidget):
         self._sent_at = 0.0
         self._view_count = 0
         self._event_callbacks: list[Callable[[dict], None]] = []
+        self._events: list[dict] = []  # input events waiting for the event loop
+        self._draining = False
+        self._owed_done = 0  # "done" replies held back for coalesced moves
         self.frames_sent = 0
         self.bytes_sent = 0
         self.on_msg(self._on_frame_message)
@@ -268,13 +272,59 @@ class FrameCanvas(anywidget.AnyWidget):
             self._acknowledge(content.get("seq"))
         elif kind in INPUT_TYPES:
             self._acknowledge(content.get("ack"))
+            event = None
             try:
                 event = clean_event(content)
-                if event is not None:
-                    for callback in list(self._event_callbacks):
-                        callback(event)
             finally:
-                self.send({"type": "done"})
+                if event is None or not self._queue_event(event):
+                    try:
+                        if event is not None:
+                            self._dispatch(event)
+                    finally:
+                        self.send({"type": "done"})
+
+    # In a kernel, input events are handled on the event loop, after the message that brought
+    # them: the browser hears "done" at once and sends the next event while this one is drawn.
+    # Pointer moves that arrive meanwhile are coalesced (only the newest position is handled;
+    # a drag reads positions, not steps), and their "done" waits until the newest is taken, so
+    # the browser still has at most two events on their way. Events that arrive on another
+    # thread (an ipykernel subshell) are handled on the loop of the thread that made the canvas.
+    def _queue_event(self, event: dict) -> bool:
+        """Queue ``event`` for the event loop; False when there is none (handle it now)."""
+        if self._loop is None or self._loop.is_closed():
+            return False
+        with self._frame_lock:
+            queue = self._events
+            if queue and queue[-1]["type"] == "move" and event["type"] == "move":
+                queue[-1] = event  # the newest position replaces one not handled yet
+                self._owed_done += 1
+                return True
+            queue.append(event)
+            schedule = not self._draining
+            self._draining = True
+        self.send({"type": "done"})
+        if schedule:
+            self._loop.call_soon_threadsafe(self._drain_events)
+        return True
+
+    def _drain_events(self) -> None:
+        while True:
+            with self._frame_lock:
+                if not self._events:
+                    self._draining = False
+                    return
+                event = self._events.pop(0)
+                owed, self._owed_done = self._owed_done, 0
+            if owed:
+                self.send({"type": "done", "count": owed})
+            try:
+                self._dispatch(event)
+            except Exception:  # noqa: BLE001 - one bad callback must not stop the queue
+                logging.getLogger(__name__).exception("kfanim canvas: an input callback failed")
+
+    def _dispatch(self, event: dict) -> None:
+        for callback in list(self._event_callbacks):
+            callback(event)
 
 
 _BUTTONS = {0: MouseButton.LEFT, 1: MouseButton.MIDDLE, 2: MouseButton.RIGHT}

@@ -98,7 +98,7 @@ function render({ model, el }) {
           if (alive && message.ack) model.send({ type: "ack", seq: drawn });
         });
     } else if (message.type === "done") {
-      outstanding = Math.max(0, outstanding - 1);
+      outstanding = Math.max(0, outstanding - (message.count || 1));
       flushMove();
     }
   };

@@ -7,11 +7,13 @@ edit of the Studio through ``transaction``: both make the call one transaction (
 
 from __future__ import annotations
 
+import asyncio
 import base64
 import copy
 import functools
 import html
 import io
+import threading
 from collections.abc import Callable
 from contextlib import contextmanager
 from types import MethodType
@@ -22,7 +24,7 @@ from ipywidgets.widgets.widget_selection import _Selection
 
 from ..keyframes import KeyframeError
 
-__all__ = ["EditRefused", "Explorer", "guarded", "in_scene_thread", "transaction"]
+__all__ = ["EditRefused", "Explorer", "from_page", "guarded", "in_scene_thread", "transaction"]
 
 
 class EditRefused(KeyframeError):
@@ -176,6 +178,13 @@ def in_scene_thread(method: Callable) -> Callable:
     return callback
 
 
+def from_page(change) -> bool:
+    """True when a control's change came from the browser: ipywidgets applies the page's state
+    with the changed names in the widget's property lock (so that it does not send them back)."""
+    owner, name = change.get("owner"), change.get("name")
+    return name in (getattr(owner, "_property_lock", None) or {})
+
+
 def _value_control(widget) -> bool:
     return isinstance(widget, widgets.ValueWidget) and not isinstance(widget, widgets.FileUpload)
 
@@ -278,6 +287,53 @@ class Explorer:
         self._actions: list[str | None] = []
         self._restoring = False
         self._good = None
+        # The loop of the thread that built the explorer (the kernel's), for page changes.
+        try:
+            self._loop: asyncio.AbstractEventLoop | None = asyncio.get_running_loop()
+        except RuntimeError:  # a script, the tests: every change is handled at once
+            self._loop = None
+        self._later_lock = threading.Lock()
+        self._later_jobs: dict = {}
+
+    # -- page changes: after the message, coalesced --------------------------------------
+    def later(self, key, job: Callable[[], object]) -> bool:
+        """Run ``job()`` on the explorer's event loop, after the message being handled; True
+        if handed over (False without a running loop: then the caller runs it at once).
+
+        A job waiting under the same ``key`` is replaced by this one (it keeps its place in
+        the order): a burst of changes of one control costs one update, with the newest.
+
+        Why: ipywidgets sends a control's next value only when the kernel has gone idle after
+        the last one. A handler that draws inside the message makes the page wait for the
+        drawing and the round trip in turn; handed to the loop, the kernel is idle at once,
+        the page's next value travels while this one is drawn, and values that arrive during
+        a drawing are coalesced. The loop is the one of the thread that built the explorer,
+        so page changes that arrive on another thread (an ipykernel subshell) are applied
+        there too, one at a time, never beside a running cell.
+        """
+        loop = self._loop
+        if loop is None or loop.is_closed():
+            return False
+        with self._later_lock:
+            waiting = bool(self._later_jobs)
+            self._later_jobs[key] = job
+        if not waiting:
+            loop.call_soon_threadsafe(self._run_later)
+        return True
+
+    def cancel_later(self, key) -> None:
+        """Drop the job waiting under ``key`` (a change made since supersedes it)."""
+        with self._later_lock:
+            self._later_jobs.pop(key, None)
+
+    def _run_later(self) -> None:
+        while True:
+            with self._later_lock:
+                if not self._later_jobs:
+                    return
+                key = next(iter(self._later_jobs))
+                job = self._later_jobs.pop(key)
+            job()  # a guarded callback: never raises
 
     # -- the state and its transactions -------------------------------------------------
     def _state_controls(self) -> dict:

@@ -21,7 +21,7 @@ from numpy.typing import ArrayLike
 
 from .. import plot
 from ..plot import COLORS
-from ._base import Explorer, guarded
+from ._base import Explorer, from_page, guarded
 
 DPI = 80  # small canvases: fast blits, room for the controls
 SAMPLES = 360  # samples per drawn curve
@@ -165,6 +165,7 @@ class FigureExplorer(Explorer):
         self.controls: dict[str, widgets.Widget] = {}
         self.artists: dict[str, object] = {}
         self._quiet_depth = 0
+        self._later_olds: dict[str, object] = {}  # the value before a burst of page changes
         with plot.lesson_style():
             self.figure = plot.new_figure(self.figsize, dpi=DPI)
         self.blitter: plot.Blitter | None = None
@@ -190,6 +191,19 @@ class FigureExplorer(Explorer):
             shown = [v for v, at in getattr(widget, "_kfanim_shown", ()) if now - at < ECHO_SECONDS]
             if any(_is_rounding_echo(widget, change["new"], value) for value in shown):
                 return  # the page sent back what the kernel showed, rounded to its step
+            if from_page(change):
+                old = self._later_olds.setdefault(name, change["old"])
+                merged = {**change, "old": old}
+
+                def job() -> None:
+                    self._later_olds.pop(name, None)
+                    handler(merged)
+
+                if self.later(("control", name), job):
+                    return  # after this message (see Explorer.later)
+            else:  # set from code: newer than any page value still waiting
+                self.cancel_later(("control", name))
+            self._later_olds.pop(name, None)
             handler(change)
 
         widget.observe(on_value, names="value")

@@ -12,6 +12,7 @@ Controls are in ``explorer.controls`` (name -> ipywidget); the moved meshes in
 
 from __future__ import annotations
 
+import functools
 import io
 from contextlib import contextmanager
 
@@ -21,7 +22,7 @@ from numpy.typing import ArrayLike
 
 from .. import scene
 from ..mesh import Mesh, default_mesh
-from ._base import Explorer, guarded, in_scene_thread
+from ._base import Explorer, from_page, guarded, in_scene_thread
 from ._layout import arrange
 
 __all__ = ["SAMPLES", "SceneExplorer", "beside", "stack_pngs"]
@@ -74,10 +75,17 @@ class SceneExplorer(Explorer):
         for name in names:
             self.controls[name].observe(self._on_control, names="value")
 
-    @guarded
     def _on_control(self, change) -> None:
-        if not self._holding:
-            self.update()
+        if self._holding:
+            return
+        job = functools.partial(self._apply_control, change)
+        if from_page(change) and self.later("update", job):
+            return  # rendered after this message, once for a burst (see Explorer.later)
+        job()
+
+    @guarded
+    def _apply_control(self, change) -> None:
+        self.update()
 
     @contextmanager
     def hold(self):
