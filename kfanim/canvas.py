@@ -27,9 +27,10 @@ which swallowed the 3D views' drag-to-turn. Here:
 
 Protocol (custom messages): kernel -> browser ``{"type": "frame", "seq", "x", "y", "width",
 "height", "mime", "ack"}`` with the encoded picture as buffer, and ``{"type": "done", "count"}``
-for each input event taken (``count`` of them, default 1; see ``_queue_event``); browser -> kernel ``{"type": "ready"}`` (a new view: send it a full frame),
-the input events, each with ``"ack"``: the newest frame drawn, and ``{"type": "ack", "seq"}``
-alone only for a frame that asked for it (``"ack": true``: the kernel waits for it).
+for each input event taken (``count`` of them, default 1; see ``_queue_event``); browser ->
+kernel ``{"type": "ready"}`` (a new view: send it a full frame), the input events, each with
+``"ack"``: the newest frame drawn, and ``{"type": "ack", "seq"}`` alone only for a frame that
+asked for it (``"ack": true``: the kernel waits for it).
 """
 
 from __future__ import annotations
