@@ -19,7 +19,8 @@ A "picture" is a frame drawn on the explorer's ``kfanim.canvas.FrameCanvas`` (it
 its notebooks are served and it comes first on the kernel's ``PYTHONPATH``; its pictures are
 then found as they were drawn there (an ipympl canvas: ``drawImage`` calls on it; an
 ``ipywidgets.Image``: ``load`` events of the ``<img>``). Draws less than 2 ms apart count as one
-picture. This is a benchmark, not a test: targets not met are reported in the table.
+picture. ``KFANIM_BENCH_CASES="02 hermite,06,studio"`` measures only the cases whose names start
+so. This is a benchmark, not a test: targets not met are reported in the table.
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ from typing import ClassVar
 
 REPO = Path(__file__).resolve().parents[1]
 ROOT_ENV = "KFANIM_BENCH_ROOT"  # another checkout to measure (its notebooks and its kfanim)
+CASES_ENV = "KFANIM_BENCH_CASES"  # only these cases: names, or their starts, comma-separated
 
 STEP_MEDIAN_MS = 50.0
 STEP_P90_MS = 100.0
@@ -524,6 +526,11 @@ def run(quick: bool = False, root: str | os.PathLike | None = None, log=None) ->
     import pytest
 
     steps, seconds = (6, 1.5) if quick else (20, 3.0)
+    wanted = [w.strip() for w in os.environ.get(CASES_ENV, "").split(",") if w.strip()]
+
+    def chosen(name: str) -> bool:
+        return not wanted or any(name.startswith(w) for w in wanted)
+
     rows: list = []
     print(f"  measuring the notebooks of {root}", file=log, flush=True)
     with tempfile.TemporaryDirectory(prefix="kfanim-bench-browser-") as home:
@@ -546,6 +553,8 @@ def run(quick: bool = False, root: str | os.PathLike | None = None, log=None) ->
                 for case in CASES:
                     if not (root / "notebooks" / f"{case.notebook}.ipynb").exists():
                         continue
+                    if not chosen(case.name):
+                        continue
                     if case.notebook != opened:
                         if opened is not None:
                             page.evaluate(SHUT_DOWN_JS)  # its kernel: only one runs at a time
@@ -563,7 +572,7 @@ def run(quick: bool = False, root: str | os.PathLike | None = None, log=None) ->
                     except Exception as exc:  # noqa: BLE001 - one explorer: the others go on
                         print(f"    FAILED: {exc!r}"[:2000], file=log, flush=True)
                         rows.append(StepLatency(case.name, [], picture="failed"))
-                if (root / "notebooks" / "studio.ipynb").exists():
+                if (root / "notebooks" / "studio.ipynb").exists() and chosen(STUDIO.name):
                     if opened is not None:
                         page.evaluate(SHUT_DOWN_JS)
                     print(f"  {STUDIO.name}", file=log, flush=True)

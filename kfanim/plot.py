@@ -511,6 +511,8 @@ class DerivativeAxes:
 
 # -- the static figures, drawn in kfanim.figures --------------------------------------------
 _FIGURE_HELPERS = ("_static_figure", "_mark_keys", "_curves")
+#: The modules that draw them (the local methods and orientation; the global methods).
+_FIGURE_MODULES = ("figures", "figures_global")
 
 
 def __getattr__(name: str):
@@ -519,12 +521,15 @@ def __getattr__(name: str):
     Loaded on first use rather than at import: ``kfanim.figures`` draws with this module's
     colours and style, so it imports this module.
     """
-    if name in _FIGURES or name in _FIGURE_HELPERS:
-        from . import figures
+    if not name.startswith("__"):
+        import importlib
 
-        value = getattr(figures, name)
-        globals()[name] = value
-        return value
+        for module_name in _FIGURE_MODULES:
+            module = importlib.import_module(f"{__package__}.{module_name}")
+            if name in module.__all__ or (module_name == "figures" and name in _FIGURE_HELPERS):
+                value = getattr(module, name)
+                globals()[name] = value
+                return value
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
