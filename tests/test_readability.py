@@ -135,14 +135,17 @@ def data_lines(figure) -> list[Line2D]:
     ]
 
 
-def covered_lines(figure) -> list[str]:
-    """Data lines that run under a legend (their points and segments, on the screen)."""
+def covered_lines(figure, covers=None) -> list[str]:
+    """Data lines that run under a legend, or under the ``covers`` (text artists), on the
+    screen: their points and the segments between them."""
     renderer = figure.canvas.get_renderer()
     figure.draw(renderer)
     under = []
-    for legend in legends(figure):
-        box = legend.get_window_extent(renderer)
+    for cover in legends(figure) if covers is None else covers:
+        box = cover.get_window_extent(renderer)
         for line in data_lines(figure):
+            if covers is not None and line.axes is not cover.axes:
+                continue
             xy = np.column_stack([line.get_xdata(), line.get_ydata()]).astype(float)
             xy = xy[np.isfinite(xy).all(axis=1)]
             if len(xy) == 0:
@@ -283,6 +286,29 @@ def test_explorer_texts_do_not_overlap_or_stick_out(name):
 @pytest.mark.parametrize("name", EXPLORERS)
 def test_explorer_legends_do_not_cover_the_curves(name):
     assert not covered_lines(figure_of(name))
+
+
+@pytest.mark.parametrize("name", EXPLORERS)
+def test_explorer_captions_in_the_static_picture_do_not_cover_the_curves(name):
+    """The static picture (README, nbviewer) draws the readouts into the axes: the axes make
+    room for them above the data (lesson 03's caption used to hide the top of the curve)."""
+    figure, e = figure_of(name), explorer(name)
+    shown = e.captions() if hasattr(e, "captions") else []
+    if not shown:
+        pytest.skip(f"{name} draws no captions")
+    from kfanim.widgets._figure import _room_for_captions
+
+    for text, value in shown:
+        text.set_text(value)
+        text.set_visible(True)
+    limits = _room_for_captions([text for text, _ in shown], figure)
+    try:
+        assert not covered_lines(figure, [text for text, _ in shown])
+    finally:
+        for text, _ in shown:
+            text.set_visible(False)
+        for ax, ylim in limits:
+            ax.set_ylim(ylim)
 
 
 @pytest.mark.parametrize("name", EXPLORERS)

@@ -155,6 +155,46 @@ def _is_rounding_echo(widget, new, shown) -> bool:
     return on_grid(new) and not on_grid(shown) and abs(new - shown) <= 0.5 * step + 1e-12
 
 
+def _data_top(ax) -> float | None:
+    """The highest y of the visible lines and markers of ``ax`` (None if there are none)."""
+    tops = []
+    for line in ax.lines:
+        if line.get_visible():
+            tops.append(np.asarray(line.get_ydata(), dtype=float).ravel())
+    for collection in ax.collections:
+        offsets = np.asarray(collection.get_offsets(), dtype=float)
+        if collection.get_visible() and offsets.ndim == 2 and offsets.shape[1] == 2:
+            tops.append(offsets[:, 1])
+    values = np.concatenate(tops) if tops else np.empty(0)
+    values = values[np.isfinite(values)]
+    return float(values.max()) if values.size else None
+
+
+def _room_for_captions(texts, figure, gap_px: float = 10.0) -> list:
+    """Raise the top of each axes whose top-anchored caption would cover its data, so the
+    static picture shows both; returns ``(axes, old ylim)`` pairs to put back."""
+    renderer = figure.canvas.get_renderer()
+    changed = []
+    for text in texts:
+        ax = text.axes
+        if ax is None or text.get_va() != "top" or ax.get_yscale() != "linear":
+            continue
+        top = _data_top(ax)
+        low, high = ax.get_ylim()
+        if top is None or not high > low:
+            continue
+        box, frame = text.get_window_extent(renderer), ax.get_window_extent(renderer)
+        if frame.height <= 0:
+            continue
+        below = (box.y0 - frame.y0 - gap_px) / frame.height  # the caption's bottom, 0..1
+        if below <= 0.3:  # a caption that tall: leave the axes as they are
+            continue
+        if (top - low) / (high - low) > below:
+            changed.append((ax, (low, high)))
+            ax.set_ylim(low, low + (top - low) / below)
+    return changed
+
+
 class FigureExplorer(Explorer):
     """One figure, its Blitter, named controls and artists, and a way to set controls quietly."""
 
@@ -285,11 +325,14 @@ class FigureExplorer(Explorer):
         for text, value in shown:
             text.set_text(value)
             text.set_visible(True)
+        limits = _room_for_captions([text for text, _ in shown], self.figure)
         try:
             return super().snapshot_png()
         finally:
             for text, _ in shown:
                 text.set_visible(False)
+            for ax, ylim in limits:
+                ax.set_ylim(ylim)
 
     def update(self, full: bool = False) -> None:  # pragma: no cover - every explorer has one
         raise NotImplementedError
