@@ -199,20 +199,21 @@ CASES = [
         setup='_e.controls["mode"].value = "moved"',
     ),  # fmt: skip
     Case("04 local-global", "04_global_methods", "LocalGlobalExplorer", "its value"),
-    Case("05 rigid", "05_rotation_matrices", "RigidTransformExplorer", scene=True),
-    Case("06 matrix-lerp", "06_matrix_interpolation", "MatrixLerpExplorer", "u", scene=True),
+    Case("05 timing", "05_timing", "TimingExplorer", "time t", key=True),
+    Case("06 rigid", "06_rotation_matrices", "RigidTransformExplorer", scene=True),
+    Case("07 matrix-lerp", "07_matrix_interpolation", "MatrixLerpExplorer", "u", scene=True),
     Case(
-        "07 angles", "07_fixed_and_euler_angles", "AnglesExplorer", scene=True, avoid="rotations"
+        "08 angles", "08_fixed_and_euler_angles", "AnglesExplorer", scene=True, avoid="rotations"
     ),  # fmt: skip
-    Case("08 gimbal", "08_gimbal_lock", "GimbalExplorer", scene=True),
+    Case("09 gimbal", "09_gimbal_lock", "GimbalExplorer", scene=True),
     Case(
-        "09 slerp comparison",
-        "09_quaternions_and_slerp",
+        "10 slerp comparison",
+        "10_quaternions_and_slerp",
         "InterpolationComparisonExplorer",
         "u",
         scene=True,
     ),  # fmt: skip
-    Case("10 keypress", "10_application", "KeyPressExplorer", scene=True),
+    Case("11 keypress", "11_application", "KeyPressExplorer", scene=True),
 ]
 
 # -- the page side --------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-"""The 3D explorers of lessons 05-09: time from a slider change to a finished render.
+"""The 3D explorers of lessons 06-10: time from a slider change to a finished render.
 
 A step sets one control the way a student drags it; the explorer moves its meshes in place,
 renders off-screen and (image backend) encodes the JPEG the ``ipywidgets.Image`` shows. That is
@@ -27,19 +27,19 @@ def _explorers(quick: bool):
     degrees = np.linspace(-180.0, 180.0, 37)
     u = np.linspace(0.0, 1.0, 21)
     return [
-        ("05 rigid transform explorer (angle)", lambda: ow.rigid_transform_explorer(
+        ("06 rigid transform explorer (angle)", lambda: ow.rigid_transform_explorer(
             **size(None, (160, 120))), "angle1_1", degrees),
-        ("06 matrix-lerp explorer (u; 3 views + plot)", lambda: ow.matrix_lerp_explorer(
+        ("07 matrix-lerp explorer (u; 3 views + plot)", lambda: ow.matrix_lerp_explorer(
             **size(None, (240, 80))), "u", u),
-        ("07 fixed/Euler angles explorer (angle)", lambda: ow.angles_explorer(
+        ("08 fixed/Euler angles explorer (angle)", lambda: ow.angles_explorer(
             **size(None, (160, 120))), "angle1", degrees),
-        ("07 fixed xyz = Euler zyx explorer (angle)", lambda: ow.fixed_euler_explorer(
+        ("08 fixed xyz = Euler zyx explorer (angle)", lambda: ow.fixed_euler_explorer(
             **size(None, (240, 90))), "angle0", degrees),
-        ("08 gimbal explorer (pitch)", lambda: ow.gimbal_explorer(
+        ("09 gimbal explorer (pitch)", lambda: ow.gimbal_explorer(
             **size(None, (160, 120))), "angle1", np.linspace(-90.0, 90.0, 37)),
         ("08 Euler lerp vs slerp explorer (u)", lambda: ow.euler_interpolation_explorer(
             **size(None, (240, 90))), "u", u),
-        ("09 four interpolations (u; 4 views)", lambda: ow.interpolation_comparison_explorer(
+        ("10 four interpolations (u; 4 views)", lambda: ow.interpolation_comparison_explorer(
             **size(None, (320, 80))), "u", u),
     ]  # fmt: skip
 

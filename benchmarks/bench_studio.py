@@ -3,7 +3,7 @@
 One step sets the studio's frame slider (as a browser message does), and the studio poses the
 mesh, renders the 3D view off-screen, encodes it for the image widget, moves both time cursors
 and blits the timeline figure. Target: median at or below 50 ms. The parts are timed too, and
-the notebook 10 key press (transform the original vertices, update the render model, render).
+the notebook 11 key press (transform the original vertices, update the render model, render).
 
 The figure canvas and the 3D view are given a page that draws and acknowledges every frame at
 once (``_harness.connect_page``), so every picture is encoded and sent as in a browser.
@@ -67,7 +67,7 @@ def _from_another_thread(n: int) -> Latency:
 
 
 def run(quick: bool = False) -> list[Latency]:
-    """Rows: slider -> finished render, its 3D and timeline parts, a notebook 10 key press."""
+    """Rows: slider -> finished render, its 3D and timeline parts, a notebook 11 key press."""
     os.environ.setdefault("KFANIM_3D_BACKEND", "image")
     from kfanim.studio import Studio
     from kfanim.widgets.application import keypress_explorer
@@ -105,7 +105,7 @@ def run(quick: bool = False) -> list[Latency]:
             ),
             latency("studio: timeline cursors only (blit)", cursors_only, n=n, target_ms=TARGET_MS),
             latency(
-                "notebook 10: key press -> render model + render",
+                "notebook 11: key press -> render model + render",
                 key_press,
                 n=n,
                 target_ms=TARGET_MS,

@@ -1,7 +1,7 @@
 """kfanim: interactive lessons on key-frame animation.
 
-The core (curves, bases, rotations, quaternions, matrix_interpolation, timing, keyframes,
-animation_format, mesh) needs numpy only. The views (``kfanim.plot``, ``kfanim.figures``,
+The core (curves, tangents, bases, rotations, quaternions, matrix_interpolation, timing,
+keyframes, animation_format, mesh) needs numpy only. The views (``kfanim.plot``, ``kfanim.figures``,
 ``kfanim.scene``) and the explorers (``kfanim.widgets``, ``kfanim.studio``) load matplotlib,
 pyvista and ipywidgets the first time they are used.
 """
@@ -26,6 +26,8 @@ from .quaternions import *  # noqa: F403
 from .quaternions import __all__ as _quaternions_all
 from .rotations import *  # noqa: F403
 from .rotations import __all__ as _rotations_all
+from .tangents import *  # noqa: F403
+from .tangents import __all__ as _tangents_all
 from .timing import *  # noqa: F403
 from .timing import __all__ as _timing_all
 
@@ -35,6 +37,7 @@ _LAZY = ("plot", "scene", "widgets", "studio", "cli")
 
 __all__ = [
     *_curves_all,
+    *_tangents_all,
     *_bases_all,
     *_rotations_all,
     *_quaternions_all,

@@ -1,5 +1,6 @@
-"""Interpolating curves of the lesson: local (linear, Hermite, Catmull-Rom, Kochanek-Bartels)
-and global (polynomial, Bezier, B-spline), all numpy only.
+"""Interpolating curves of the lesson: local (linear, Hermite, Catmull-Rom, Kochanek-Bartels,
+the C2 cubic spline) and global (polynomial, Bezier, B-spline), all numpy only. The tangent
+rules are in :mod:`kfanim.tangents`.
 
 One protocol for every curve (learn it once)
 --------------------------------------------
@@ -18,10 +19,11 @@ One protocol for every curve (learn it once)
     Bezier curves and B-splines with default knots.
 
 Key-frame curves (``Linear``, ``Hermite``, ``CatmullRom``, ``KochanekBartels``,
-``Polynomial``) take strictly increasing, possibly non-uniform ``times`` and ``values`` of shape
-``(n,)`` or ``(n, d)``; they keep both as read-only attributes ``times`` and ``values``. The local
-ones also have ``tangents`` (dP/dt at the keys) and ``segment(t) -> (index, u)`` with the lesson's
-local parameter ``u(t) = (t - t_i) / (t_{i+1} - t_i)``.
+``CubicSpline``, ``Polynomial``) take strictly increasing, possibly non-uniform ``times`` and
+``values`` of shape ``(n,)`` or ``(n, d)``; they keep both as read-only attributes ``times`` and
+``values``. The local ones also have ``tangents`` (m_i = dP/dt at the keys) and
+``segment(t) -> (index, u)`` with the lesson's local parameter
+``u(t) = (t - t_i) / (t_{i+1} - t_i)``.
 
 Evaluation outside the keys
 ---------------------------
@@ -95,6 +97,21 @@ from .bases import (  # noqa: F401 (the bases' public names are re-exported, as 
     hermite_basis_derivative,
     hermite_matrix,
 )
+from .tangents import (  # noqa: F401 (the tangent rules' public names are re-exported)
+    CATMULL_ROM_TANGENTS,
+    END_CONDITIONS,
+    _check_ends,
+    _check_tangent_rule,
+    _check_tangents,
+    _kb_parameters,
+    _kb_tangents,
+    _local_tangents,
+    _spline_tangents,
+    catmull_rom_tangents,
+    kochanek_bartels_tangents,
+    monotone_tangents,
+    path_knots,
+)
 
 __all__ = [
     "Curve",
@@ -109,9 +126,8 @@ __all__ = [
     "MAX_BSPLINE_POINTS",
     "MAX_POLYNOMIAL_KEYS",
     "MAX_POLYNOMIAL_WORK",
-    "CATMULL_ROM_TANGENTS",
-    "catmull_rom_tangents",
-    "kochanek_bartels_tangents",
+    "CubicSpline",
+    "bezier_control_points",
 ]
 
 # Bezier curves up to this degree are evaluated in the power basis (fast); higher ones by
@@ -273,7 +289,7 @@ class _LocalCurve(_KeyCurve):
         return index, u
 
     def segment_geometry(self, i: int) -> np.ndarray:
-        """The geometry vector ``G = [P_i, h P'_i, P_{i+1}, h P'_{i+1}]`` of segment ``i``.
+        """The geometry vector ``G = [P_i, h_i m_i, P_{i+1}, h_i m_{i+1}]`` of segment ``i``.
 
         In the order of ``hermite_matrix()``'s vector, so that on segment i
         ``P(t_i + u h) = [u^3, u^2, u, 1] @ hermite_matrix() @ G``, with ``h = t_{i+1} - t_i``.
@@ -323,7 +339,7 @@ class Hermite(_LocalCurve):
 
     On segment i with local parameter u and ``h = t_{i+1} - t_i``::
 
-        P(u) = P_i H0(u) + h P'_i H1(u) + h P'_{i+1} H2(u) + P_{i+1} H3(u)
+        P(u) = P_i H0(u) + h m_i H1(u) + h m_{i+1} H2(u) + P_{i+1} H3(u)
 
     The slide writes the derivatives with respect to u (``P'_0(u)``); a key's tangent dP/dt
     becomes ``h * tangent`` in the segment's u (chain rule), so a tangent means the same on a
@@ -338,186 +354,66 @@ class Hermite(_LocalCurve):
         self._set_hermite(times, values2d, tangents2d, tangents2d)
 
 
-#: The names of ``CatmullRom``'s tangent rules (the ``tangents=`` option), the default first.
-CATMULL_ROM_TANGENTS = ("quadratic", "finite-difference")
-
-
-def catmull_rom_tangents(
-    times: ArrayLike, values: ArrayLike, tangents: str = "quadratic"
-) -> np.ndarray:
-    """The Catmull-Rom tangents dP/dt at the keys, by the rule named ``tangents``.
-
-    With the time steps ``h_{i-1} = t_i - t_{i-1}``, ``h_i = t_{i+1} - t_i`` and the chord
-    slopes ``v_k = (P_{k+1} - P_k) / h_k``, at an inner key:
-
-    ``"quadratic"`` (the default, Catmull-Rom / Barry-Goldman on any times)
-        ``P'_i = (h_i v_{i-1} + h_{i-1} v_i) / (h_{i-1} + h_i)``: the derivative at ``t_i`` of
-        the quadratic through the keys ``i - 1``, ``i``, ``i + 1``. A quadratic is reproduced
-        exactly, whatever the spacing (``splines.CatmullRom(values, grid=times)`` has the same
-        tangents at the inner keys).
-    ``"finite-difference"`` (the slide's formula)
-        ``P'_i = (P_{i+1} - P_{i-1}) / (t_{i+1} - t_{i-1})``, the slope of the chord between the
-        neighbours: it ignores where ``t_i`` lies between them.
-
-    On uniform times both are ``(P_{i+1} - P_{i-1}) / (2 h)``. At the end keys (one neighbour)
-    both rules use the one-sided chord slope ``P'_0 = v_0`` and ``P'_n = v_{n-1}``. Same shape as
-    ``values``; needs at least 2 keys.
-    """
-    rule = _check_tangent_rule(tangents)
-    times = check_times("times", times, minimum=2)
-    values2d, scalar = check_values("values", values, count=times.size)
-    result = _catmull_rom_tangents(times, values2d, rule)
-    return result[:, 0] if scalar else result
-
-
-def _check_tangent_rule(tangents) -> str:
-    if not isinstance(tangents, str):
-        raise ValueError(
-            f"tangents must name a rule, one of {', '.join(map(repr, CATMULL_ROM_TANGENTS))}; "
-            f"got {_short_repr(tangents)} (for tangents given as numbers use kf.Hermite)"
-        )
-    check_choice("tangents", tangents, CATMULL_ROM_TANGENTS)
-    return tangents
-
-
-def _short_repr(value) -> str:
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
-def _chord_slopes(times: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """``v_k = (P_{k+1} - P_k) / (t_{k+1} - t_k)``, shape ``(n - 1, d)``."""
-    with np.errstate(over="ignore", invalid="ignore"):  # checked by the callers
-        return np.diff(values, axis=0) / np.diff(times)[:, None]
-
-
-def _catmull_rom_tangents(times: np.ndarray, values: np.ndarray, rule: str) -> np.ndarray:
-    tangents = np.empty_like(values)
-    slopes = _chord_slopes(times, values)
-    with np.errstate(over="ignore", invalid="ignore"):  # checked below
-        if rule == "quadratic":
-            steps = np.diff(times)[:, None]
-            before, after = steps[:-1], steps[1:]
-            tangents[1:-1] = (after * slopes[:-1] + before * slopes[1:]) / (before + after)
-        else:
-            tangents[1:-1] = (values[2:] - values[:-2]) / (times[2:] - times[:-2])[:, None]
-        tangents[0] = slopes[0]
-        tangents[-1] = slopes[-1]
-    return _check_tangents("tangent", tangents)
-
-
-def _check_tangents(what: str, tangents: np.ndarray) -> np.ndarray:
-    """Refuse tangents built from finite keys that overflowed, naming the key."""
-    bad = ~np.isfinite(tangents)
-    if bad.any():
-        key = int(np.argwhere(bad)[0][0])
-        raise ValueError(
-            f"values too large for the time steps: {what} at key {key} overflows the float "
-            f"range; use smaller values or longer time steps"
-        )
-    return tangents
+_OMITTED = type("Omitted", (), {"__repr__": lambda self: "<omitted>"})()  # CatmullRom(points)
 
 
 class CatmullRom(_LocalCurve):
     """Catmull-Rom: Hermite interpolation with tangents computed from the neighbouring keys.
 
-    ``tangents`` names the rule (see ``catmull_rom_tangents``):
+    ``tangents`` names the rule (one of ``CATMULL_ROM_TANGENTS``; formulas in
+    ``catmull_rom_tangents``):
 
-    - ``"quadratic"`` (default): ``P'_i`` is the derivative at ``t_i`` of the quadratic through
+    - ``"quadratic"`` (default): m_i is the derivative at ``t_i`` of the quadratic through
       keys ``i - 1, i, i + 1``, ``(h_i v_{i-1} + h_{i-1} v_i) / (h_{i-1} + h_i)`` with the chord
       slopes ``v_k`` and time steps ``h_k``. This is the Catmull-Rom (Barry-Goldman) spline on
       non-uniform times; it reproduces any quadratic exactly between ``t_1`` and ``t_{n-1}``.
     - ``"finite-difference"``: the slide's ``(P_{i+1} - P_{i-1}) / (t_{i+1} - t_{i-1})``.
+    - ``"monotone"``: PCHIP (``monotone_tangents``), equal to
+      ``scipy.interpolate.PchipInterpolator``; no overshoot between monotone keys.
 
-    Both agree on uniform times. At the end keys both use the one-sided chord slope
-    ``(P_1 - P_0)/(t_1 - t_0)`` and ``(P_n - P_{n-1})/(t_n - t_{n-1})``. With 2 keys this is the
-    straight line between them. The tangents are dP/dt; ``tangent_rule`` keeps the rule's name.
-    Another name (or tangents given as numbers: use ``Hermite``) raises ``ValueError``. Needs at
-    least 2 keys.
+    ``ends`` (one of ``END_CONDITIONS``): ``"one-sided"`` (default: the chord slopes
+    ``v_0``, ``v_{n-1}``; PCHIP's own end rule for ``"monotone"``), ``"natural"`` (P'' = 0 at
+    the end keys), ``"clamped"`` (``end_tangents = (m_0, m_n)``, default zeros) or
+    ``"closed"`` (a loop: equal first and last values, C1 where it closes).
+
+    A path without key times: ``CatmullRom(points, alpha=0.5)`` (``values`` omitted) takes
+    the times ``path_knots(points, alpha)``: ``alpha`` 0 uniform, 1/2 centripetal, 1 chordal.
+    With the quadratic rule this is Barry and Goldman's construction of Catmull-Rom curves.
+
+    With 2 keys (and one-sided or natural ends) this is the straight line between them. The
+    tangents are dP/dt; ``tangent_rule``, ``ends`` and ``alpha`` (None for key times) keep the
+    options. Another rule name (or tangents given as numbers: use ``Hermite``) raises
+    ``ValueError``. Needs at least 2 keys.
     """
 
-    def __init__(self, times: ArrayLike, values: ArrayLike, tangents: str = "quadratic"):
+    def __init__(
+        self,
+        times: ArrayLike,
+        values: ArrayLike = _OMITTED,
+        tangents: str = "quadratic",
+        ends: str = "one-sided",
+        end_tangents: ArrayLike | None = None,
+        alpha: float | None = None,
+    ):
         rule = _check_tangent_rule(tangents)
+        if alpha is not None:
+            if values is not _OMITTED:
+                raise ValueError(
+                    "with alpha the first argument is the path's points and values must be "
+                    "omitted: CatmullRom(points, alpha=0.5); for keys with times leave out alpha"
+                )
+            times, values = path_knots(times, alpha), times
+        elif values is _OMITTED:
+            raise ValueError(
+                "values is missing: give CatmullRom(times, values), or CatmullRom(points, "
+                "alpha=0.5) for a path of points without key times"
+            )
         times, values2d = self._set_keys(times, values, minimum=2)
+        self.ends, given = _check_ends(ends, end_tangents, values2d, self._scalar)
         self.tangent_rule = rule
-        result = _catmull_rom_tangents(times, values2d, rule)
+        self.alpha = None if alpha is None else float(alpha)
+        result = _local_tangents(times, values2d, rule, self.ends, given)
         self._set_hermite(times, values2d, result, result)
-
-
-def _check_shape_parameter(name: str, value: ArrayLike, count: int) -> np.ndarray:
-    """A Kochanek-Bartels parameter: a finite scalar or one number per key."""
-    arr = as_float_array(name, value)
-    if arr.ndim == 0:
-        arr = np.full(count, float(arr))
-    elif arr.shape != (count,):
-        raise ValueError(
-            f"{name} must be a scalar or have one entry per key ({count},); got shape {arr.shape}"
-        )
-    return check_finite(name, arr)
-
-
-def kochanek_bartels_tangents(
-    times: ArrayLike,
-    values: ArrayLike,
-    tension: ArrayLike = 0.0,
-    continuity: ArrayLike = 0.0,
-    bias: ArrayLike = 0.0,
-):
-    """Incoming and outgoing Kochanek-Bartels tangents (dP/dt) at every key.
-
-    At an inner key with tension τ (tau), continuity c, bias b, the time steps
-    ``h_{i-1} = t_i - t_{i-1}``, ``h_i = t_{i+1} - t_i``, the span
-    ``Δ_i = h_{i-1} + h_i = t_{i+1} - t_{i-1}`` and the chord slopes
-    ``v_{i-1} = (P_i - P_{i-1}) / h_{i-1}``, ``v_i = (P_{i+1} - P_i) / h_i``::
-
-        incoming = (1-τ) [(1-c)(1+b) h_i v_{i-1} + (1+c)(1-b) h_{i-1} v_i] / Δ_i
-        outgoing = (1-τ) [(1+c)(1+b) h_i v_{i-1} + (1-c)(1-b) h_{i-1} v_i] / Δ_i
-
-    the non-uniform Kochanek-Bartels tangents of the ``splines`` package
-    (``splines.KochanekBartels(values, grid=times, tcb=...)`` at the inner keys). On uniform
-    times ``h_i v_{i-1} = P_i - P_{i-1}`` and ``h_{i-1} v_i = P_{i+1} - P_i``: the classic
-    formula with the chords divided by ``Δ_i = 2h``. With τ = c = b = 0 both are
-    ``CatmullRom``'s default tangent on any times. At the end keys: ``(1 - τ)`` times the
-    one-sided chord slope. Returns ``(incoming, outgoing)``, each shaped like ``values``.
-    """
-    times = check_times("times", times, minimum=2)
-    values2d, scalar = check_values("values", values, count=times.size)
-    parameters = _kb_parameters(times.size, tension, continuity, bias)
-    incoming, outgoing = _kb_tangents(times, values2d, *parameters)
-    if scalar:
-        return incoming[:, 0], outgoing[:, 0]
-    return incoming, outgoing
-
-
-def _kb_parameters(count: int, tension, continuity, bias) -> list[np.ndarray]:
-    """Tension, continuity and bias, each as one number per key (count,)."""
-    given = {"tension": tension, "continuity": continuity, "bias": bias}
-    return [_check_shape_parameter(name, value, count) for name, value in given.items()]
-
-
-def _kb_tangents(times, values, tension, continuity, bias):
-    t, c, b = tension[:, None], continuity[:, None], bias[:, None]
-    incoming = np.empty_like(values)
-    outgoing = np.empty_like(values)
-    slopes = _chord_slopes(times, values)
-    steps = np.diff(times)[:, None]
-    span = steps[:-1] + steps[1:]
-    ti, ci, bi = t[1:-1], c[1:-1], b[1:-1]
-    with np.errstate(over="ignore", invalid="ignore"):  # checked below
-        before = steps[1:] * slopes[:-1]  # h_i v_{i-1}
-        after = steps[:-1] * slopes[1:]  # h_{i-1} v_i
-        incoming[1:-1] = (
-            (1 - ti) * ((1 - ci) * (1 + bi) * before + (1 + ci) * (1 - bi) * after) / span
-        )
-        outgoing[1:-1] = (
-            (1 - ti) * ((1 + ci) * (1 + bi) * before + (1 - ci) * (1 - bi) * after) / span
-        )
-        incoming[0] = outgoing[0] = (1 - t[0]) * slopes[0]
-        incoming[-1] = outgoing[-1] = (1 - t[-1]) * slopes[-1]
-    why = "incoming tangent (values, tension, continuity or bias too large)"
-    _check_tangents(why, incoming)
-    _check_tangents(why.replace("incoming", "outgoing"), outgoing)
-    return incoming, outgoing
 
 
 class KochanekBartels(_LocalCurve):
@@ -544,6 +440,73 @@ class KochanekBartels(_LocalCurve):
         self.tension, self.continuity, self.bias = map(readonly, parameters)
         incoming, outgoing = _kb_tangents(times, values2d, *parameters)
         self._set_hermite(times, values2d, outgoing, incoming)
+
+
+_SPLINE_ENDS = ("natural", "clamped", "closed")
+
+
+class CubicSpline(_LocalCurve):
+    """The interpolating C2 cubic spline: Hermite with the tangents that make P'' continuous.
+
+    At every inner key the second derivatives of the two segments meet, which gives one
+    equation per key (h_i = t_{i+1} - t_i, v_i the chord slopes)::
+
+        h_i m_{i-1} + 2 (h_{i-1} + h_i) m_i + h_{i-1} m_{i+1} = 3 (h_i v_{i-1} + h_{i-1} v_i)
+
+    and ``ends`` gives the two missing ones: ``"natural"`` (default: P'' = 0 at the end keys,
+    ``2 m_0 + m_1 = 3 v_0``), ``"clamped"`` (``end_tangents = (m_0, m_n)``, default zeros) or
+    ``"closed"`` (a loop: equal first and last values, C2 where it closes). The tridiagonal
+    system is solved in O(n); ``tangents`` holds the result. Every tangent depends on every key:
+    a global method with a local curve's evaluation. Equal to ``scipy.interpolate.CubicSpline``
+    with ``bc_type="natural"``, ``((1, m_0), (1, m_n))`` or ``"periodic"``. Needs at least 2
+    keys.
+    """
+
+    def __init__(
+        self,
+        times: ArrayLike,
+        values: ArrayLike,
+        ends: str = "natural",
+        end_tangents: ArrayLike | None = None,
+    ):
+        times, values2d = self._set_keys(times, values, minimum=2)
+        self.ends, given = _check_ends(ends, end_tangents, values2d, self._scalar, _SPLINE_ENDS)
+        result = _spline_tangents(times, values2d, self.ends, given)
+        self._set_hermite(times, values2d, result, result)
+
+
+def bezier_control_points(curve: _LocalCurve, segment: int) -> np.ndarray:
+    """The 4 cubic Bezier control points of segment ``segment`` of a local cubic curve.
+
+    For ``Hermite``, ``CatmullRom``, ``KochanekBartels``, ``CubicSpline`` (and ``Linear``),
+    with ``h = t_{i+1} - t_i``, the outgoing tangent m_i of key i and the incoming one of key
+    i + 1::
+
+        P_i,   P_i + h m_i / 3,   P_{i+1} - h m_{i+1} / 3,   P_{i+1}
+
+    so that ``Bezier(points)(u) == curve(t_i + u h)``: the handles of a curve editor.
+    Shape ``(4,)`` for values of shape (n,), ``(4, d)`` for (n, d). ``segment`` is a whole
+    number in [0, n - 2].
+    """
+    if not isinstance(curve, _LocalCurve):
+        raise ValueError(
+            f"curve must be a local key-frame curve (Hermite, CatmullRom, KochanekBartels, "
+            f"CubicSpline or Linear); got {type(curve).__name__}"
+        )
+    segments = curve.times.size - 1
+    i = check_integer("segment", segment, 0)
+    if i >= segments:
+        raise ValueError(
+            f"segment must be an index in [0, {segments - 1}] ({segments} segments); "
+            f"got segment = {i}"
+        )
+    h = curve.times[i + 1] - curve.times[i]
+    start, end = curve.values[i], curve.values[i + 1]
+    with np.errstate(over="ignore", invalid="ignore"):
+        first = start + h * curve.outgoing_tangents[i] / 3
+        second = end - h * curve.incoming_tangents[i + 1] / 3
+    points = np.array([start, first, second, end])
+    return check_result("a control point", points, "values too large")
 
 
 # --------------------------------------------------------------------------------------------

@@ -2,10 +2,11 @@
 
 One function a figure, each drawn once on a plain Agg canvas (no widget), in lesson order:
 ``inbetween_figure`` (lesson 1); ``linear_figure``, ``hermite_basis_figure`` and
-``tangent_length_figure`` (lesson 2); ``catmull_rom_figure`` and ``continuity_figure`` (lesson
-3); ``runge_figure`` and ``de_casteljau_figure`` (lesson 4). Every number drawn comes from
-:mod:`kfanim.curves`; colours and style are the explorers' (:mod:`kfanim.plot`), which also
-offers these functions under the same names.
+``tangent_length_figure`` (lesson 2); ``catmull_rom_figure``, ``tangent_rules_figure``,
+``continuity_figure`` and ``catmull_rom_paths_figure`` (lesson 3); ``runge_figure`` and
+``de_casteljau_figure`` (lesson 4). Every number drawn comes from :mod:`kfanim.curves`;
+colours and style are the explorers' (:mod:`kfanim.plot`), which also offers these functions
+under the same names.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from .plot import (
     TEXT_PX,
     PiecewiseSamples,
     lesson_style,
+    readable_text,
     style_axes,
 )
 from .plot import points as font_points
@@ -40,6 +42,7 @@ __all__ = [
     "runge_figure",
     "de_casteljau_figure",
     "continuity_figure",
+    "catmull_rom_paths_figure",
 ]
 
 
@@ -256,7 +259,7 @@ def catmull_rom_figure(times: ArrayLike, values: ArrayLike) -> Figure:
             color=COLORS["tangent"],
             width=0.005,
             zorder=4,
-            label="tangent $P'_i$",
+            label="tangent $m_i$",
         )
         _mark_keys(ax, times, values)
         style_axes(
@@ -407,4 +410,47 @@ def continuity_figure(times: ArrayLike, values: ArrayLike) -> Figure:
                 "cubic B-spline (C2), y over u" if order == 0 else None,
                 "parameter u (knots dashed)" if order == 2 else None,
             )
+    return fig
+
+
+def catmull_rom_paths_figure(points: ArrayLike) -> Figure:
+    """One 2D path, three parametrisations of Catmull-Rom: uniform, centripetal and chordal
+    (``kf.CatmullRom(points, alpha=α)`` with α = 0, 1/2, 1).
+
+    Top: the whole path with the three curves, keys marked. Below: one panel per curve, zoomed
+    on the shortest step of the path (where a sharp turn makes the uniform curve loop).
+    """
+    curves = _curves()
+    points = np.asarray(points, dtype=float)
+    kinds = (("uniform", 0.0, COLORS["segment"]), ("centripetal", 0.5, COLORS["curve"]),
+             ("chordal", 1.0, COLORS["velocity"]))  # fmt: skip
+    short = int(np.argmin(np.linalg.norm(np.diff(points, axis=0), axis=1)))
+    with lesson_style():
+        fig = _static_figure((8.4, 5.6))
+        grid = fig.add_gridspec(2, 3, height_ratios=(1.1, 1.0))
+        whole = fig.add_subplot(grid[0, :])
+        zooms = [fig.add_subplot(grid[1, k]) for k in range(3)]
+        near = []
+        for (name, alpha, color), ax in zip(kinds, zooms, strict=True):
+            curve = curves.CatmullRom(points, alpha=alpha)
+            xy = curve(np.linspace(*curve.domain, 800))
+            whole.plot(*xy.T, color=color, label=f"{name}, α = {alpha:g}")
+            turn = curve(np.linspace(curve.times[short], curve.times[short + 1], 200))
+            near.append(turn)
+            ax.plot(*points.T, color=COLORS["polygon"], linewidth=0.8, linestyle=":")
+            ax.plot(*xy.T, color=color)
+            _mark_keys(ax, points[:, 0], points[:, 1])
+            style_axes(ax, f"{name}, zoomed", "x", "y" if alpha == 0 else None)
+        whole.plot(*points.T, color=COLORS["polygon"], linewidth=0.8, linestyle=":")
+        _mark_keys(whole, points[:, 0], points[:, 1])
+        whole.set_aspect("equal", adjustable="datalim")
+        style_axes(whole, "Catmull-Rom through the same points, three knot sequences", "x", "y")
+        whole.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+        low, high = np.vstack(near).min(axis=0), np.vstack(near).max(axis=0)
+        middle, half = (low + high) / 2, 0.65 * max(high - low)
+        for ax in zooms:
+            ax.set_xlim(middle[0] - half, middle[0] + half)
+            ax.set_ylim(middle[1] - half, middle[1] + half)
+            ax.set_aspect("equal", adjustable="box")
+    readable_text(fig)
     return fig

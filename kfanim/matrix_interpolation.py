@@ -1,5 +1,5 @@
 """Matrix interpolation: lerping rotation matrices, measuring how far a matrix is from a rotation
-and re-orthonormalizing it (lesson 06).
+and re-orthonormalizing it (lesson 07).
 
 ``matrix_lerp`` blends two rotations entry by entry; the result is in general no rotation: its
 columns shrink and stop being perpendicular (``orthonormality`` measures by how much).

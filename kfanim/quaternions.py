@@ -1,5 +1,5 @@
 """Quaternions ``(w, x, y, z)``: products, axis-angle, quaternion <-> matrix, nlerp and slerp,
-and the angular speed of a path of rotations (lesson 09).
+and the angular speed of a path of rotations (lesson 10).
 
 Conventions as in ``kfanim.rotations`` (radians, right-handed, column vectors, vectorized over
 leading axes); every name here is importable from ``kfanim.rotations`` too. Quaternions need

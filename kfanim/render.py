@@ -14,7 +14,7 @@ Frame timing: a GIF stores each frame's delay as a whole number of centiseconds,
 
 Used by the studio's "Render" button and by the command line ``kfanim render OUT.gif``. The
 camera helpers ``frame_motion`` (the whole motion, centred) and ``follow_camera`` (a close-up)
-also place the live cameras of the studio and of notebook 10's key-press explorer.
+also place the live cameras of the studio and of notebook 11's key-press explorer.
 """
 
 from __future__ import annotations

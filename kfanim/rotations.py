@@ -1,4 +1,4 @@
-"""Orientation: rotation matrices, fixed and Euler angles, rigid transforms (lessons 05, 07, 08).
+"""Orientation: rotation matrices, fixed and Euler angles, rigid transforms (lessons 06, 08, 09).
 
 Conventions (DESIGN.md): radians, right-handed axes, column vectors (``x -> R x + t``),
 quaternions ``(w, x, y, z)``. Every function is vectorized over leading axes: angles of shape
@@ -26,7 +26,7 @@ every public function checks that its result is finite and raises ``ValueError``
 inputs made it overflow (``quat_multiply`` of quaternions of size 1e200). ``apply_rigid`` does
 not scan its points (speed), as documented there.
 
-The lessons that derive these formulas are notebooks 05-09.
+The lessons that derive these formulas are notebooks 06-10.
 """
 
 from __future__ import annotations
@@ -561,7 +561,7 @@ def apply_rigid(
 ) -> np.ndarray:
     """``x -> R x + t`` for each row of ``points`` (N, 3): ``points @ R.T + t``.
 
-    Works for any 3x3 ``R`` (a lerped matrix shears the mesh; that is the point of lesson 06).
+    Works for any 3x3 ``R`` (a lerped matrix shears the mesh; that is the point of lesson 07).
     ``out`` (N, 3), C-contiguous, of the dtype of ``points``, receives the result without
     allocating (for 10^6 mesh vertices per frame); it may be ``points`` itself. float32 points
     (as pyvista stores them) stay float32; anything else is computed in float64. The points

@@ -9,6 +9,11 @@ the sine ones are pieces of a cosine.
 ``ArcLength(curve)`` tabulates ``s(t) = integral |P'(t)| dt`` and inverts it, so
 ``curve(arc.constant_speed_times(n))`` are n points equally far apart along the path: the
 object moves at constant speed.
+
+``PathTiming(path, distance)`` separates *where* from *when*: a fixed path, and a distance-time
+curve ``f(t)`` (the share of the path's length covered at time t) that moves an object along it,
+``position(t) = path(w(L f(t)))`` with ``w`` the inverse of the arc length and ``L`` the whole
+length. Its speed along the path is exactly ``L f'(t)``.
 """
 
 from __future__ import annotations
@@ -33,6 +38,7 @@ __all__ = [
     "ease",
     "retime",
     "ArcLength",
+    "PathTiming",
     "MAX_ARC_SAMPLES",
     "MAX_ARC_REFINE",
 ]
@@ -356,3 +362,76 @@ class ArcLength:
             f"ArcLength(length {self.length:.6g} over t in [{self.t0:g}, {self.t1:g}], "
             f"{self.samples} samples, {self.method})"
         )
+
+
+# --------------------------------------------------------------------------------------------
+# timing along a path
+# --------------------------------------------------------------------------------------------
+class PathTiming:
+    """An object moved along a fixed ``path`` by a distance-time curve ``distance``.
+
+    ``path`` is a curve of points (``path(w)`` of shape ``(m, d)``, with ``derivative``);
+    ``distance(t)`` gives the share of the path's arc length covered at time ``t`` (0 at the
+    start of the path, 1 at its end). Then::
+
+        position(t) = path(w(L * distance(t)))      speed(t) = L * distance'(t)
+
+    with ``L`` the path's length and ``w(s)`` the path parameter at arc length ``s``
+    (``ArcLength.time_at``). The speed is signed: negative while the distance curve goes down
+    (the object moves back along the path). Where ``distance(t)`` leaves [0, 1] (an
+    interpolant that overshoots) the object stands at that end of the path.
+
+    The times run over ``distance.times`` (its keys); ``samples`` as for ``ArcLength``, or
+    ``arc``: the path's ``ArcLength``, made once for many timings of one path.
+    """
+
+    def __init__(self, path, distance, samples: int = 2048, arc: ArcLength | None = None):
+        if not callable(distance) or not callable(getattr(distance, "derivative", None)):
+            raise ValueError(
+                f"distance must be a curve of time with a derivative (a kfanim.curves curve); "
+                f"got {distance!r:.60}"
+            )
+        if arc is not None and arc.curve is not path:
+            raise ValueError("arc must be the ArcLength of this path")
+        self.arc = ArcLength(path, samples=samples) if arc is None else arc
+        self.path, self.distance = path, distance
+        times = getattr(distance, "times", None)
+        if times is None:
+            raise ValueError("distance must be a key-framed curve (with key times)")
+        self.t0, self.t1 = float(times[0]), float(times[-1])
+        if self.arc.length == 0.0:
+            raise ValueError("path has length 0: an object cannot move along it")
+
+    @property
+    def length(self) -> float:
+        """The path's arc length ``L``."""
+        return self.arc.length
+
+    def covered(self, t: ArrayLike) -> np.ndarray:
+        """The arc length covered at ``t``: ``L * distance(t)``, held in [0, L]."""
+        t = check_finite("t", as_float_array("t", t))
+        share = np.asarray(self.distance(t), dtype=float)
+        return np.clip(share * self.length, 0.0, self.length)
+
+    def parameter(self, t: ArrayLike) -> np.ndarray:
+        """The path parameter ``w`` at ``t`` (where the object is on the path)."""
+        covered = self.covered(t)
+        flat = np.atleast_1d(covered).ravel()
+        w = self.arc.time_at(flat)
+        return w.reshape(covered.shape)[()] if covered.ndim == 0 else w.reshape(covered.shape)
+
+    def position(self, t: ArrayLike) -> np.ndarray:
+        """The object's position at ``t``: ``(d,)`` for a scalar t, ``(m, d)`` for an array."""
+        return np.asarray(self.path(self.parameter(t)), dtype=float)
+
+    def speed(self, t: ArrayLike) -> np.ndarray:
+        """The signed speed along the path, ``L * distance'(t)`` (0 where it is held at an end)."""
+        t = check_finite("t", as_float_array("t", t))
+        share = np.asarray(self.distance(t), dtype=float)
+        rate = self.length * np.asarray(self.distance.derivative(t), dtype=float)
+        held = ((share <= 0.0) & (rate < 0.0)) | ((share >= 1.0) & (rate > 0.0))
+        held |= (share < 0.0) | (share > 1.0)
+        return np.where(held, 0.0, rate)
+
+    def __repr__(self) -> str:
+        return f"PathTiming(a path of length {self.length:.6g}, times {self.t0:g} to {self.t1:g})"

@@ -1,4 +1,4 @@
-"""Notebook 10's exercise checks, worked solutions and key-press explorer.
+"""Notebook 11's exercise checks, worked solutions and key-press explorer.
 
 Each check accepts the worked solution (and other correct answers) and rejects each typical
 mistake with the message that names it. The oracle for rotations is scipy.spatial.transform.

@@ -234,7 +234,8 @@ def test_the_browser_benchmark_rows_and_targets():
     from kfanim import widgets
 
     lessons = {case.notebook[:2] for case in bb.CASES}
-    assert lessons == {f"{n:02d}" for n in range(1, 11)}
+    numbered = {path.name[:2] for path in (REPO / "notebooks").glob("[0-9][0-9]_*.ipynb")}
+    assert lessons == numbered - {"00"}  # every lesson but the lesson map
     for case in bb.CASES:
         assert (REPO / "notebooks" / f"{case.notebook}.ipynb").exists(), case
         assert isinstance(getattr(widgets, case.cls), type), case

@@ -170,7 +170,7 @@ def test_uniform_times_give_the_old_tangents(step):
     old = np.empty_like(values)  # the former formula, written out: centred, one-sided ends
     old[1:-1] = (values[2:] - values[:-2]) / (2 * step)
     old[0], old[-1] = (values[1] - values[0]) / step, (values[-1] - values[-2]) / step
-    for rule in kf.CATMULL_ROM_TANGENTS:
+    for rule in ("quadratic", "finite-difference"):  # monotone: tests/test_tangent_rules.py
         assert_allclose(catmull_rom_tangents(times, values, rule), old, rtol=1e-12, atol=1e-12)
         assert_allclose(CatmullRom(times, values, rule).tangents, old, rtol=1e-12, atol=1e-12)
 
@@ -206,7 +206,7 @@ def test_finite_difference_curve_is_hermite_with_the_slides_tangents():
 
 def test_end_keys_use_the_one_sided_chord_slope_under_both_rules():
     times, values = random_keys(np.random.default_rng(9), 5)
-    for rule in kf.CATMULL_ROM_TANGENTS:
+    for rule in ("quadratic", "finite-difference"):  # monotone: PCHIP ends
         tangents = catmull_rom_tangents(times, values, tangents=rule)
         assert tangents[0] == pytest.approx((values[1] - values[0]) / (times[1] - times[0]))
         assert tangents[-1] == pytest.approx((values[-1] - values[-2]) / (times[-1] - times[-2]))
@@ -215,9 +215,9 @@ def test_end_keys_use_the_one_sided_chord_slope_under_both_rules():
 @pytest.mark.parametrize(
     ("bad", "message"),
     [
-        ("chordal", "tangents must be one of 'quadratic', 'finite-difference'; got 'chordal'"),
+        ("chordal", "tangents must be one of 'quadratic', 'finite-difference', 'monotone'; got 'chordal'"),
         ("Quadratic", "got 'Quadratic'"),
-        (None, "tangents must name a rule, one of 'quadratic', 'finite-difference'; got None"),
+        (None, "tangents must name a rule, one of 'quadratic', 'finite-difference', 'monotone'; got None"),
         ([0.0, 1.0, 0.0], "for tangents given as numbers use kf.Hermite"),
     ],
 )

@@ -19,6 +19,7 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "kfanim"
 CORE = (
     "curves",
+    "tangents",
     "bases",
     "rotations",
     "quaternions",
@@ -35,7 +36,7 @@ CORE = (
     "_rotation_checks",
 )
 PUBLIC_CORE = tuple(name for name in CORE if not name.startswith("_"))
-VIEWS = ("plot", "figures", "scene", "canvas")
+VIEWS = ("plot", "figures", "figures_global", "scene", "canvas")
 HEAVY = (
     "matplotlib",
     "pyvista",

@@ -54,6 +54,9 @@ STATIC = {
     "de_casteljau_figure": lambda: figures.de_casteljau_figure(
         [[0.0, 0.0], [0.8, 2.2], [2.8, 2.8], [4.0, 0.3], [5.4, 1.8]], u=0.4
     ),
+    "catmull_rom_paths_figure": lambda: figures.catmull_rom_paths_figure(
+        [[-8.7, -5.0], [0.0, 0.0], [1.0, 0.0], [9.7, -5.0]]
+    ),
 }
 
 

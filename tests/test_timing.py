@@ -6,7 +6,7 @@ import itertools
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import integrate, interpolate
 
@@ -257,3 +257,95 @@ def test_a_curve_that_stands_still_has_evenly_spaced_constant_speed_times():
     arc = ArcLength(kf.Linear([0.0, 2.0], [[1.0, 1.0], [1.0, 1.0]]))
     assert arc.length == 0.0
     np.testing.assert_array_equal(arc.constant_speed_times(5), np.linspace(0.0, 2.0, 5))
+
+
+# -- PathTiming: where and when ----------------------------------------------------------------
+def _path():
+    from kfanim import curves
+
+    points = [[0.0, 0.0], [1.0, 2.0], [4.0, 2.4], [5.0, 0.6], [8.0, 0.2]]
+    return curves.CatmullRom(np.arange(5.0), points)
+
+
+def _path_length(path, w0: float, w1: float) -> float:
+    """The arc length between path parameters, by scipy's adaptive quadrature (the oracle)."""
+    from scipy.integrate import quad
+
+    breaks = [w for w in range(5) if w0 < w < w1]
+    speed = lambda w: float(np.linalg.norm(path.derivative(w)))  # noqa: E731
+    return quad(speed, w0, w1, points=breaks or None, limit=200, epsabs=1e-11)[0]
+
+
+def test_path_timing_covers_the_share_of_the_length_its_distance_curve_says():
+    from kfanim import curves
+    from kfanim.timing import PathTiming
+
+    path = _path()
+    distance = curves.CatmullRom([0.0, 1.0, 2.5, 4.0], [0.0, 0.2, 0.7, 1.0], tangents="monotone")
+    motion = PathTiming(path, distance)
+    assert motion.length == pytest.approx(_path_length(path, 0.0, 4.0), rel=1e-9)
+    for t in (0.0, 0.4, 1.7, 2.5, 3.9, 4.0):
+        w = float(motion.parameter(t))
+        covered = _path_length(path, 0.0, w)
+        assert covered == pytest.approx(motion.length * float(distance(t)), abs=1e-7)
+        np.testing.assert_allclose(motion.position(t), path(w))
+
+
+def test_path_timing_speed_is_the_length_times_the_distance_slope():
+    """|d position / dt| by central differences equals L f'(t), away from the keys."""
+    from kfanim import curves
+    from kfanim.timing import PathTiming
+
+    path = _path()
+    distance = curves.CatmullRom([0.0, 1.0, 2.0, 4.0], [0.0, 0.1, 0.6, 1.0], tangents="monotone")
+    motion = PathTiming(path, distance)
+    t = np.array([0.3, 0.77, 1.5, 2.2, 3.1, 3.8])
+    step = 1e-5
+    numeric = np.linalg.norm(motion.position(t + step) - motion.position(t - step), axis=1)
+    np.testing.assert_allclose(numeric / (2 * step), motion.speed(t), rtol=1e-5)
+    np.testing.assert_allclose(motion.speed(t), motion.length * distance.derivative(t))
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.floats(0.0, 1.0), min_size=3, max_size=7))
+def test_monotone_timing_never_moves_back_and_catmull_rom_can(shares):
+    """The share covered only grows (never moves back) when the keys do and the tangents are
+    monotone; the same keys with Catmull-Rom tangents may overshoot."""
+    from kfanim import curves
+    from kfanim.timing import PathTiming
+
+    shares = np.sort(np.asarray(shares))
+    times = np.arange(shares.size, dtype=float)
+    motion = PathTiming(_path(), curves.CatmullRom(times, shares, tangents="monotone"))
+    t = np.linspace(0.0, times[-1], 400)
+    assert np.all(motion.speed(t) >= 0.0)
+    assert np.all(np.diff(motion.covered(t)) >= -1e-9)
+
+
+def test_catmull_rom_timing_of_the_lesson_moves_back_near_the_end():
+    from kfanim import curves
+    from kfanim.timing import PathTiming
+
+    times, shares = (0.0, 1.0, 2.0, 3.0, 4.0), (0.0, 0.05, 0.3, 0.95, 1.0)
+    t = np.linspace(0.0, 4.0, 801)
+    quadratic = PathTiming(_path(), curves.CatmullRom(times, shares))
+    monotone = PathTiming(_path(), curves.CatmullRom(times, shares, tangents="monotone"))
+    assert quadratic.speed(t).min() < 0.0  # the object goes back along the path
+    assert curves.CatmullRom(times, shares)(t).max() > 1.0  # and past the end of it
+    assert monotone.speed(t).min() >= 0.0
+
+
+def test_path_timing_refuses_what_it_cannot_use():
+    from kfanim import curves
+    from kfanim.timing import PathTiming
+
+    path, distance = _path(), curves.Linear([0.0, 1.0], [0.0, 1.0])
+    with pytest.raises(ValueError, match="distance must be a curve"):
+        PathTiming(path, lambda t: t)
+    still = curves.Linear([0.0, 1.0], [[1.0, 1.0], [1.0, 1.0]])
+    with pytest.raises(ValueError, match="length 0"):
+        PathTiming(still, distance)
+    with pytest.raises(ValueError, match="ArcLength of this path"):
+        PathTiming(path, distance, arc=ArcLength(still))
+    with pytest.raises(ValueError, match="finite"):
+        PathTiming(path, distance).position(float("nan"))

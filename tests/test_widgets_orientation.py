@@ -1,4 +1,4 @@
-"""The explorers of lessons 05-09, driven without a browser.
+"""The explorers of lessons 06-10, driven without a browser.
 
 Each test sets controls the way a student would and checks the moved meshes against an
 independent oracle (scipy.spatial.transform) applied to the original vertices. One explorer of

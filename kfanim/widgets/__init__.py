@@ -33,6 +33,8 @@ from .rigid import *  # noqa: F403
 from .rigid import __all__ as _rigid_all
 from .slerp import *  # noqa: F403
 from .slerp import __all__ as _slerp_all
+from .timing import *  # noqa: F403
+from .timing import __all__ as _timing_all
 
 __all__ = [
     "EditRefused",
@@ -45,7 +47,8 @@ __all__ = [
     *_catmull_rom_all,
     *_global_curves_all,
     *_local_global_all,
-    "SceneExplorer",  # the orientation explorers, lessons 05-09
+    *_timing_all,
+    "SceneExplorer",  # the orientation explorers, lessons 06-10
     *_rigid_all,
     *_matrix_lerp_all,
     *_angles_all,

@@ -1,4 +1,4 @@
-"""Explorers between two key orientations (lessons 06, 08, 09): pick the keys, move u.
+"""Explorers between two key orientations (lessons 07, 09, 10): pick the keys, move u.
 
 ``KeyPairExplorer`` holds the part they share: a "keys" dropdown of presets (the caller's own
 keys first) and a u slider; choosing keys recomputes what depends on the keys alone

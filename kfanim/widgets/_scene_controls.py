@@ -1,4 +1,4 @@
-"""Controls and readouts shared by the 3D explorers of lessons 05-09.
+"""Controls and readouts shared by the 3D explorers of lessons 06-10.
 
 Sliders show degrees (the API takes radians); every control has the same label width so the
 explorers' control columns line up. Readouts are small HTML tables: a matrix's columns are

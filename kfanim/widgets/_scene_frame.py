@@ -1,4 +1,4 @@
-"""The frame every 3D explorer of lessons 05-09 is built in: one scene, its meshes, controls.
+"""The frame every 3D explorer of lessons 06-10 is built in: one scene, its meshes, controls.
 
 Each explorer is one class (state + ``update()``) and a factory function that a notebook calls
 as the last expression of a cell, e.g. ``kf.widgets.gimbal_explorer()``. The 3D scene

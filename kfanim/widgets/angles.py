@@ -1,4 +1,4 @@
-"""Lesson 07, fixed and Euler angles: three angles about the fixed world axes or about the
+"""Lesson 08, fixed and Euler angles: three angles about the fixed world axes or about the
 object's own moving axes, in any of the twelve orders, one rotation at a time; and fixed
 angles xyz equal Euler angles zyx with the angles reversed.
 
@@ -154,7 +154,7 @@ def angles_explorer(
     convention: str = "fixed",
     **options,
 ) -> AnglesExplorer:
-    """Lesson 07: fixed or Euler angles in any order, step by step (angles in radians)."""
+    """Lesson 08: fixed or Euler angles in any order, step by step (angles in radians)."""
     return AnglesExplorer(angles, order, convention, **options)
 
 
@@ -230,5 +230,5 @@ class FixedEulerExplorer(SceneExplorer):
 def fixed_euler_explorer(
     angles: ArrayLike = LESSON_ANGLES, order: str = "xyz", **options
 ) -> FixedEulerExplorer:
-    """Lesson 07: fixed angles xyz equal Euler angles zyx with the angles reversed."""
+    """Lesson 08: fixed angles xyz equal Euler angles zyx with the angles reversed."""
     return FixedEulerExplorer(angles, order, **options)

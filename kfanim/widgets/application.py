@@ -1,4 +1,4 @@
-"""Notebook 10 (the lesson's in-class coding): exercise checks, worked solutions, key presses.
+"""Notebook 11 (the lesson's in-class coding): exercise checks, worked solutions, key presses.
 
 The three tasks of the lesson, in Python:
 

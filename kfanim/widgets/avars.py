@@ -5,6 +5,9 @@ each key-framed on a timeline, scrubbed by a time slider.
 from __future__ import annotations
 
 import html
+import math
+import operator
+from collections.abc import Callable
 
 import ipywidgets as widgets
 import numpy as np
@@ -12,10 +15,11 @@ import numpy as np
 from .. import curves, plot
 from .._validate import check_choice, check_parameter
 from ..plot import COLORS
+from ._check import CheckResult, _call, _name, register_solution
 from ._figure import SAMPLES, FigureExplorer, callback, empty_line
 from ._layout import Grid, Panel, arrange, dropdown, float_slider, num, place
 
-__all__ = ["AvarsExplorer", "avars_explorer"]
+__all__ = ["AvarsExplorer", "avars_explorer", "check_segment_and_u"]
 
 
 DEFAULT_AVARS = {
@@ -321,3 +325,164 @@ def avars_explorer(
     """A small scene whose avars (position, orientation, shape, light, camera) are key-framed
     and shown on a timeline; a time slider scrubs and the scene moves."""
     return AvarsExplorer(avars, t, interpolation)
+
+
+# -- the exercise: find the segment and u ------------------------------------------------------
+#: Non-uniform key times of the exercise: h_i = 0.5, 1.5, 0.5, 1.5, so neither u = t - t_i nor
+#: i = floor(t) happens to be right.
+SEGMENT_TIMES = (0.0, 0.5, 2.0, 2.5, 4.0)
+_SEGMENT_CASES = (
+    ("inside a segment", (0.8, 2.2, 3.1)),
+    ("at the first key and at an inner key", (0.0, 2.0)),
+    ("at the last key", (4.0,)),
+    ("before the first key and after the last", (-1.0, 5.0)),
+)
+
+
+def check_segment_and_u(fn: Callable) -> CheckResult:
+    """Check the exercise of lesson 01: ``fn(times, t)`` returns ``(i, u)`` with
+    ``times[i] <= t <= times[i + 1]`` and ``u = (t - t_i) / h_i``, ``h_i = t_{i+1} - t_i``.
+
+    Runs it on the non-uniform ``SEGMENT_TIMES`` inside segments, at keys, at the last key and
+    outside the keys, where kf clamps (``segment(t)`` is ``(0, 0.0)`` before the first key and
+    ``(n - 1, 1.0)`` after the last). Names the typical mistakes: u not divided by h_i, i from
+    ``floor(t)``, an index out of range at the last key, no clamping outside the keys.
+    """
+    name = _name(fn)
+    result = CheckResult(f"Exercise, {name}(times, t)")
+    times = np.array(SEGMENT_TIMES)
+    ran, _ = _call(result, f"{name}(times, t = 0.8)", fn, times.copy(), 0.8)
+    if not ran:
+        return result
+    reference = curves.Linear(times, np.zeros(times.size))
+    for label, cases in _SEGMENT_CASES:
+        problems = [_segment_problem(fn, name, times, reference, t) for t in cases]
+        problems = [problem for problem in problems if problem]
+        if problems:
+            result.fail(problems[0])
+            continue
+        answers = ", ".join(f"t = {t:g} -> {_pair(*reference.segment(t))}" for t in cases)
+        result.ok(f"{label}: {answers}")
+    if result.passed:
+        result.hint("np.searchsorted(times, t, side='right') - 1 finds i for many t at once")
+    return result
+
+
+def _pair(i: int, u: float) -> str:
+    return f"({i}, {round(u, 3) + 0.0!r})"  # + 0.0: -0.0 reads as 0.0
+
+
+def _segment_problem(fn, name, times, reference, t) -> str | None:
+    """What is wrong with fn(times, t), or None when it is right."""
+    call = f"{name}(times, t = {t:g}) with times = {list(SEGMENT_TIMES)}"
+    last = times.size - 2
+    before, after = t < times[0], t > times[-1]
+    try:
+        got = fn(times.copy(), t)
+    except IndexError as exc:
+        if t >= times[-1]:
+            return (
+                f"{call} raised IndexError ({exc}): at or after the last key the answer is the "
+                f"last segment, i = {last} with u = 1 (there is no segment {last + 1}: "
+                f"times[i + 1] is out of range); "
+                + (_CLAMP if after else "take i = min(i, len(times) - 2)")
+            )
+        return f"{call} raised IndexError ({exc}); " + (_CLAMP if before else _WHICH_I)
+    except Exception as exc:  # noqa: BLE001 - a check reports the student's error, never raises
+        return f"{call} raised {type(exc).__name__}: {exc}"
+    if not isinstance(got, tuple | list) or len(got) != 2:
+        return f"{call} returned {_short(got)}; return a pair (i, u)"
+    i, problem = _as_index(got[0])
+    if problem:
+        return f"{call}: {problem}"
+    want_i, want_u = reference.segment(t)
+    if t >= times[-1] and i > last:
+        return (
+            f"{call} gave i = {i}: at or after the last key t_n the answer is the last segment "
+            f"i = {last} with u = 1, not i = {i} (there is no segment {i}: times[i + 1] is out "
+            f"of range)" + (f". {_CLAMP}" if after else "")
+        )
+    u, problem = _as_number(got[1])
+    if problem:
+        return f"{call}: {problem}"
+    if _same(i, u, want_i, want_u):
+        return None
+    inner_key = times[0] < t < times[-1] and t in times
+    if inner_key and _same(i, u, want_i - 1, 1.0):  # the end of the segment before: also right
+        return None
+    gave = f"{call} gave (i, u) = {_pair(i, u)}; expected {_pair(want_i, want_u)}"
+    held = min(max(t, times[0]), times[-1])
+    if i == want_i and math.isclose(u, held - times[i], abs_tol=1e-9):
+        h = times[i + 1] - times[i]
+        return (
+            f"{gave}: u = t - t_i is not divided by h_i = t_(i+1) - t_i = {h:g}; u must run "
+            f"from 0 to 1 across the segment: u = (t - t_i) / h_i"
+        )
+    if before or after:
+        return f"{gave}: t is {'before the first' if before else 'after the last'} key. {_CLAMP}"
+    if t == times[-1] and i != want_i:
+        return (
+            f"{gave}: at the last key t = t_n the answer is the last segment i = {last} with "
+            f"u = 1, not i = {i} (there is no segment {last + 1})"
+        )
+    if i == math.floor(t) and i != want_i:
+        return (
+            f"{gave}: i = floor(t) is right only for keys at t = 0, 1, 2, ...; search the key "
+            f"times for the last t_i <= t instead"
+        )
+    if i == want_i:
+        return f"{gave}: i is right, u is not: u = (t - t_i) / (t_(i+1) - t_i)"
+    return f"{gave}: {_WHICH_I}"
+
+
+_CLAMP = (
+    "Outside the keys kf clamps: for t < t_0 segment(t) is (0, 0.0) and the curve holds P_0; for "
+    "t > t_n it is (n - 1, 1.0), the last segment, and the curve holds P_n. Clamp t into "
+    "[t_0, t_n] first"
+)
+_WHICH_I = "i must be the segment with times[i] <= t <= times[i + 1]"
+
+
+def _as_index(i) -> tuple[int, str | None]:
+    """The segment index the student returned as an int, or the problem with it."""
+    try:
+        if isinstance(i, bool | np.bool_):
+            raise TypeError
+        return operator.index(i), None
+    except TypeError:
+        return 0, f"i = {_short(i)} is not a whole number; return the segment index as an int"
+
+
+def _as_number(u) -> tuple[float, str | None]:
+    """The local parameter the student returned as a float, or the problem with it."""
+    try:
+        u = float(u)
+    except (TypeError, ValueError, OverflowError):
+        return 0.0, f"u = {_short(u)} is not a number"
+    if not math.isfinite(u):
+        return 0.0, f"u = {u} is not a finite number"
+    return u, None
+
+
+def _same(i: int, u: float, want_i: int, want_u: float) -> bool:
+    return i == want_i and math.isclose(u, want_u, rel_tol=1e-9, abs_tol=1e-9)
+
+
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+register_solution(
+    "segment_and_u",
+    '''
+def segment_and_u(times, t):
+    """The segment i with times[i] <= t <= times[i + 1] and u = (t - t_i) / h_i, clamped."""
+    times = np.asarray(times, dtype=float)
+    t = min(max(t, times[0]), times[-1])  # outside the keys: clamp, like kf
+    i = int(np.searchsorted(times, t, side="right")) - 1  # the last key with t_i <= t
+    i = min(i, len(times) - 2)  # t = t_n: the last segment, with u = 1
+    h = times[i + 1] - times[i]
+    return i, (t - times[i]) / h
+''',
+)

@@ -14,12 +14,13 @@ from numpy.typing import ArrayLike
 from .. import curves, plot
 from ..plot import COLORS
 from ._base import guarded
+from ._check import CheckResult, _call, _fmt, _name, register_solution
 from ._drag import MouseDrag
 from ._figure import SAMPLES, callback, empty_line, key_dots, one_dimensional, ring
 from ._keys import KeyedExplorer, derivative_panels
 from ._layout import Grid, Panel, arrange, dropdown, factor, float_slider, num, place
 
-__all__ = ["CatmullRomExplorer", "catmull_rom_explorer"]
+__all__ = ["CatmullRomExplorer", "catmull_rom_explorer", "check_catmull_rom_tangent"]
 
 
 class CatmullRomExplorer(KeyedExplorer):
@@ -208,7 +209,7 @@ class CatmullRomExplorer(KeyedExplorer):
         quadratic = curves.catmull_rom_tangents(times, values)[k]
         slide = curves.catmull_rom_tangents(times, values, tangents="finite-difference")[k]
         text = (
-            f"key {k} at t = {num(times[k], 2)}:  $P'_{{{k}}}$ = (h{k}·v{k - 1} + h{k - 1}·v{k})"
+            f"key {k} at t = {num(times[k], 2)}:  $m_{{{k}}}$ = (h{k}·v{k - 1} + h{k - 1}·v{k})"
             f" / (h{k - 1} + h{k}) = {num(quadratic)}\n"
             f"h{k - 1} = {num(before, 2)}, h{k} = {num(after, 2)}, v{k - 1} = {num(slope_before)}, "
             f"v{k} = {num(slope_after)};  slide: ({num(values[k + 1], 2)} - "
@@ -274,3 +275,133 @@ def catmull_rom_explorer(
 ) -> CatmullRomExplorer:
     """Catmull-Rom (and the slide's finite-difference tangents); move a key's time; KB."""
     return CatmullRomExplorer(times, values, key)
+
+
+# -- the exercise: the Catmull-Rom tangent on non-uniform keys --------------------------------
+#: (t_prev, t, t_next, p_prev, p, p_next): uneven steps first, then uniform ones, then points
+_TANGENT_CASES = (
+    (1.0, 2.6, 3.0, 1.8, 0.9, 2.6),
+    (0.0, 0.5, 2.5, 1.0, 3.0, 2.0),
+    (-1.0, 1.5, 2.0, 2.0, 0.5, -1.5),
+    (2.0, 2.5, 3.0, 0.4, 1.9, 1.1),
+    (0.0, 0.3, 1.5, np.array([0.0, 0.0]), np.array([1.0, 2.0]), np.array([3.0, 1.0])),
+)
+
+
+def _case_text(case) -> str:
+    times = ", ".join(f"{x:g}" for x in case[:3])
+    points = ", ".join(_fmt(x) if np.ndim(x) else f"{x:g}" for x in case[3:])
+    return f"times ({times}), values ({points})"
+
+
+def _tangent_candidates(t_prev, t, t_next, p_prev, p, p_next) -> dict:
+    """The right tangent and the typical wrong ones, by name."""
+    p_prev, p, p_next = (np.asarray(x, dtype=float) for x in (p_prev, p, p_next))
+    h_prev, h_next = t - t_prev, t_next - t
+    v_prev, v_next = (p - p_prev) / h_prev, (p_next - p) / h_next
+    right = (h_next * v_prev + h_prev * v_next) / (h_prev + h_next)
+    return {
+        "right": right,
+        "finite-difference": (p_next - p_prev) / (t_next - t_prev),
+        "mean": (v_prev + v_next) / 2,
+        "undivided": h_next * v_prev + h_prev * v_next,
+        "per-u after": h_next * right,
+        "per-u before": h_prev * right,
+    }
+
+
+_TANGENT_MISTAKES = {
+    "finite-difference": (
+        "that is the slide's finite-difference formula (P_{i+1} - P_{i-1}) / (t_{i+1} - t_{i-1}), "
+        "right on uniform times only. It is also what you get with the chord weights swapped "
+        "(h_{i-1} with v_{i-1}: h_{i-1} v_{i-1} + h_i v_i = P_{i+1} - P_{i-1}). Weight each chord "
+        "slope by the other step (v_{i-1} by h_i): (h_i v_{i-1} + h_{i-1} v_i) / (h_{i-1} + h_i)"
+    ),
+    "mean": (
+        "that is the plain mean (v_{i-1} + v_i) / 2 of the chord slopes, right on uniform times "
+        "only: weight v_{i-1} by h_i and v_i by h_{i-1}, then divide by h_{i-1} + h_i"
+    ),
+    "undivided": (
+        "the weights are right, but you forgot to divide by h_{i-1} + h_i (dividing makes the two "
+        "weights h_i / (h_{i-1} + h_i) and h_{i-1} / (h_{i-1} + h_i) add up to 1)"
+    ),
+    "per-u after": (
+        "that is h_i times the tangent: a per-u tangent dP/du of the segment after the key. "
+        "Return dP/dt (the Hermite curve multiplies by h itself)"
+    ),
+    "per-u before": (
+        "that is h_{i-1} times the tangent: a per-u tangent dP/du of the segment before the "
+        "key. Return dP/dt (the Hermite curve multiplies by h itself)"
+    ),
+}
+
+
+def check_catmull_rom_tangent(fn) -> CheckResult:
+    """Check the exercise of lesson 03: ``fn(t_prev, t, t_next, p_prev, p, p_next)`` returns
+    the Catmull-Rom tangent dP/dt at the middle key,
+    ``(h_i v_{i-1} + h_{i-1} v_i) / (h_{i-1} + h_i)``.
+
+    Runs it on uneven and uniform key times and on 2D points, and names the typical mistakes:
+    the slide's finite-difference formula (the same as the chord weights swapped), the plain
+    mean of the chord slopes, the sum not divided by ``h_{i-1} + h_i``, a per-u tangent (times
+    h). Never raises: the student's errors are reported in the result.
+    """
+    result = CheckResult(f"Exercise, {_name(fn)}(t_prev, t, t_next, p_prev, p, p_next)")
+    got = []
+    for case in _TANGENT_CASES:
+        label = f"{_name(fn)} on {_case_text(case)}"
+        ran, value = _call(result, label, fn, *(np.copy(x) if np.ndim(x) else x for x in case))
+        if not ran:
+            return result
+        if value is None:
+            return result.fail("it returns None: return the tangent (a number, or an array for "
+                               "points)")  # fmt: skip
+        try:
+            value = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            return result.fail(f"{label} returns a {type(value).__name__}, not a number")
+        expected = _tangent_candidates(*case)["right"]
+        if value.shape != expected.shape:
+            return result.fail(
+                f"{label} returns shape {value.shape}; expected {expected.shape} (for points, "
+                f"the tangent is a vector like the points: use numpy arithmetic on them)"
+            )
+        got.append(value)
+    candidates = [_tangent_candidates(*case) for case in _TANGENT_CASES]
+    matches = {
+        name: all(np.allclose(g, c[name], atol=1e-9) for g, c in zip(got, candidates, strict=True))
+        for name in candidates[0]
+    }
+    if matches["right"]:
+        result.ok("uneven key times: the derivative at t of the quadratic through the three keys")
+        result.ok("uniform key times: (P_{i+1} - P_{i-1}) / (2h), the slide's formula there")
+        return result.ok("2D points: the same formula for each coordinate")
+    for name, message in _TANGENT_MISTAKES.items():
+        if matches[name]:
+            return result.fail(message)
+    for case, value, candidate in zip(_TANGENT_CASES, got, candidates, strict=True):
+        if not np.allclose(value, candidate["right"], atol=1e-9):
+            result.fail(
+                f"on {_case_text(case)} the tangent is {_fmt(candidate['right'])}; yours is "
+                f"{_fmt(value)}"
+            )
+            break
+    return result.hint(
+        "with h_{i-1} = t - t_prev, h_i = t_next - t and the chord slopes v_{i-1} = (p - p_prev) "
+        "/ h_{i-1}, v_i = (p_next - p) / h_i, the tangent is (h_i v_{i-1} + h_{i-1} v_i) / "
+        "(h_{i-1} + h_i)"
+    )
+
+
+register_solution(
+    "catmull_rom_tangent",
+    '''
+def catmull_rom_tangent(t_prev, t, t_next, p_prev, p, p_next):
+    """dP/dt at the middle key: the derivative at t of the quadratic through the three keys."""
+    h_prev, h_next = t - t_prev, t_next - t  # h_{i-1}, h_i
+    v_prev = (np.asarray(p) - p_prev) / h_prev  # chord slope before the key, v_{i-1}
+    v_next = (np.asarray(p_next) - p) / h_next  # chord slope after it, v_i
+    # each slope weighted by the length of the *other* step: the nearer neighbour counts more
+    return (h_next * v_prev + h_prev * v_next) / (h_prev + h_next)
+''',
+)

@@ -1,4 +1,4 @@
-"""Lesson 08, gimbal lock: the mesh in a gimbal rig of three nested rings, and what lerping
+"""Lesson 09, gimbal lock: the mesh in a gimbal rig of three nested rings, and what lerping
 Euler angles does between two keys (flips, a path through lock) beside slerp.
 
 Sliders show degrees, the API takes radians; every number shown comes from
@@ -163,7 +163,7 @@ class GimbalExplorer(SceneExplorer):
 def gimbal_explorer(
     angles: ArrayLike = GIMBAL_ANGLES, order: str = "yxz", **options
 ) -> GimbalExplorer:
-    """Lesson 08: the mesh in a gimbal rig; at pitch 90 degrees yaw and roll make one motion."""
+    """Lesson 09: the mesh in a gimbal rig; at pitch 90 degrees yaw and roll make one motion."""
     return GimbalExplorer(angles, order, **options)
 
 
@@ -218,5 +218,5 @@ class EulerInterpolationExplorer(KeyPathsExplorer):
 def euler_interpolation_explorer(
     start: ArrayLike | None = None, end: ArrayLike | None = None, order: str = "yxz", **options
 ) -> EulerInterpolationExplorer:
-    """Lesson 08: lerping Euler angles (flips, lock) against slerp between the same two keys."""
+    """Lesson 09: lerping Euler angles (flips, lock) against slerp between the same two keys."""
     return EulerInterpolationExplorer(start, end, order, **options)

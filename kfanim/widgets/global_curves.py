@@ -5,6 +5,7 @@ curves with de Casteljau's construction, and B-splines with their knots.
 from __future__ import annotations
 
 import html
+from collections.abc import Callable
 
 import ipywidgets as widgets
 import matplotlib.ticker
@@ -14,6 +15,7 @@ from numpy.typing import ArrayLike
 from .. import curves, plot
 from .._validate import check_choice, check_parameter
 from ..plot import COLORS, LEVEL_COLORS
+from ._check import CheckResult, _call, _fmt, _name, register_solution
 from ._drag import drag_control_points
 from ._figure import SAMPLES, FigureExplorer, callback, empty_line, legend_below, planar
 from ._layout import (
@@ -34,6 +36,7 @@ __all__ = [
     "bezier_explorer",
     "BSplineExplorer",
     "bspline_explorer",
+    "check_de_casteljau_level",
 ]
 
 
@@ -590,3 +593,121 @@ def bspline_explorer(
 ) -> BSplineExplorer:
     """A B-spline with degree and knot controls, basis functions and derivatives."""
     return BSplineExplorer(points, degree)
+
+
+# -- the exercise: one level of de Casteljau's construction ----------------------------------
+_DE_CASTELJAU_LEVEL = '''
+def de_casteljau_level(points, u):
+    """One level of de Casteljau: the n points (1 - u) P_k + u P_{k+1} between n + 1 points."""
+    points = np.asarray(points, dtype=float)
+    return (1.0 - u) * points[:-1] + u * points[1:]
+'''
+register_solution("de_casteljau_level", _DE_CASTELJAU_LEVEL)
+
+_LEVEL_CASES = (  # (what, points, u): numbers, then 2D and 3D points
+    ("5 numbers", (0.0, 2.0, -1.0, 3.0, 1.5), 0.3),
+    ("4 points in 2D", ((0.0, 0.0), (0.8, 2.2), (2.8, 2.8), (4.0, 0.3)), 0.3),
+    ("3 points in 3D", ((0.0, 0.0, 0.0), (1.0, 2.0, -1.0), (3.0, 0.5, 2.0)), 0.7),
+)
+_ONLY_NUMBERS = (
+    "it works for numbers but not for points: a loop that fills np.zeros(n - 1) holds one "
+    "number per entry; keep the coordinates, e.g. compute whole rows at once, "
+    "(1 - u) * points[:-1] + u * points[1:]"
+)
+
+
+def _level_case(result: CheckResult, fn: Callable, what: str, points: np.ndarray, u: float):
+    """Run ``fn`` on one case; the level as an array, or None with the mistake named."""
+    given = points.copy()
+    label = f"{_name(fn)}(points, u = {u:g}) with {what}"
+    probe = CheckResult(label)
+    ran, got = _call(probe, label, fn, given, u)
+    points_given = points.ndim > 1
+    if not ran:
+        kind, text = probe.lines[0]
+        if kind == "fail" and points_given:
+            result.fail(f"{text}. {_ONLY_NUMBERS}")
+        else:
+            result.add(kind, text)
+        return None
+    if not np.array_equal(given, points):
+        result.fail(
+            f"{label} changed the points it was given (in place): the caller's control points "
+            f"must stay as they are (de Casteljau needs them again at the next u); build a new "
+            f"array instead"
+        )
+        return None
+    if got is None:
+        result.fail(f"{label} returns None: return the new level, an array of points")
+        return None
+    try:
+        got = np.asarray(got, dtype=float)
+    except (TypeError, ValueError):
+        result.fail(f"{label} returns a {type(got).__name__}, not an array of points")
+        return None
+    count = points.shape[0]
+    expected = (count - 1, *points.shape[1:])
+    if got.ndim >= 1 and got.shape[0] in (count, count + 1):
+        result.fail(
+            f"{label} returns {got.shape[0]} points for {count} given: one level has one "
+            f"point fewer, {count - 1}, one between each pair of neighbours P_k, P_k+1"
+        )
+        return None
+    if got.shape != expected:
+        if points_given and got.shape == (count - 1,):
+            result.fail(f"{label} returns shape {got.shape}, expected {expected}: {_ONLY_NUMBERS}")
+        else:
+            result.fail(f"{label} returns shape {got.shape}; expected {expected}")
+        return None
+    right = (1.0 - u) * points[:-1] + u * points[1:]
+    if np.allclose(got, right, atol=1e-12):
+        return got
+    if np.allclose(got, u * points[:-1] + (1.0 - u) * points[1:], atol=1e-12):
+        result.fail(
+            f"{label}: u and 1 - u are swapped (you computed u P_k + (1 - u) P_k+1). At u = 0 "
+            f"the level must start at the first point, so P_k gets the weight 1 - u. Swapped, "
+            f"the curve runs backwards, mirrored: it is right only at u = 1/2"
+        )
+        return None
+    flat_got, flat_right = got.reshape(count - 1, -1), right.reshape(count - 1, -1)
+    worst = int(np.argmax(np.abs(flat_got - flat_right).max(axis=1)))
+    result.fail(
+        f"{label}: point {worst} is {_fmt(got[worst])}; (1 - u) P_{worst} + u P_{worst + 1} "
+        f"is {_fmt(right[worst])}"
+    )
+    return None
+
+
+def check_de_casteljau_level(fn: Callable) -> CheckResult:
+    """Check the exercise of lesson 04: ``fn(points, u)`` returns one level of de Casteljau's
+    construction, the n points ``(1 - u) P_k + u P_{k+1}`` between n + 1 points.
+
+    Runs it on numbers, 2D and 3D points (u = 0.3 and 0.7, where a swap of u and 1 - u shows),
+    and reports: not done yet, an error, None returned, as many (or one more) points as given,
+    a result that works for numbers only, u and 1 - u swapped, the given points changed in
+    place, or the first point that is off. Passed, it repeats ``fn`` level after level and
+    compares the last point with ``kf.Bezier(points)(u)``.
+    """
+    result = CheckResult(f"Exercise, {_name(fn)}(points, u)")
+    for what, points, u in _LEVEL_CASES:
+        if _level_case(result, fn, what, np.array(points, dtype=float), u) is None:
+            return result
+        result.ok(f"{what} at u = {u:g}: {len(points) - 1} points (1 - u) P_k + u P_k+1")
+    points, u = np.array(_LEVEL_CASES[1][1], dtype=float), 0.4
+    level = points
+    while level.shape[0] > 1:
+        ran, level = _call(result, f"{_name(fn)} repeated", fn, level, u)
+        if not ran:
+            return result
+        level = np.asarray(level, dtype=float).reshape(-1, points.shape[1])
+    expected = curves.Bezier(points)(u)
+    if np.allclose(level[0], expected, atol=1e-12):
+        result.ok(
+            f"repeated level after level it ends in one point, {_fmt(level[0])} = "
+            f"kf.Bezier(points)({u:g}): the curve point"
+        )
+    else:
+        result.fail(
+            f"repeated, it ends in {_fmt(level[0])}; kf.Bezier(points)({u:g}) = {_fmt(expected)}"
+        )
+    return result

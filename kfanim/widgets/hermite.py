@@ -5,6 +5,8 @@ functions H0..H3, their weighted sum and the matrix form.
 from __future__ import annotations
 
 import html
+import itertools
+from collections.abc import Callable
 
 import ipywidgets as widgets
 import numpy as np
@@ -13,6 +15,7 @@ from numpy.typing import ArrayLike
 from .. import curves, plot
 from .._validate import check_parameter
 from ..plot import BASIS_COLORS, COLORS
+from ._check import CheckResult, _call, _fmt, _name, register_solution
 from ._drag import MouseDrag
 from ._figure import SAMPLES, callback, empty_line, key_dots, one_dimensional, ring, span_range
 from ._keys import KeyedExplorer, derivative_panels
@@ -28,10 +31,10 @@ from ._layout import (
     signed_sum,
 )
 
-__all__ = ["HermiteExplorer", "hermite_explorer"]
+__all__ = ["HermiteExplorer", "hermite_explorer", "check_hermite_basis"]
 
 
-_TERM_LABELS = ("$P_0H_0$", "$hP_0'H_1$", "$hP_1'H_2$", "$P_1H_3$", "$P(u)$")
+_TERM_LABELS = ("$P_0H_0$", "$hm_0H_1$", "$hm_1H_2$", "$P_1H_3$", "$P(u)$")
 
 
 class HermiteExplorer(KeyedExplorer):
@@ -39,8 +42,8 @@ class HermiteExplorer(KeyedExplorer):
 
     Top left the curve with its keys (red) and tangent handles (green, at the ends of each
     tangent line); drag either with the mouse. Right: the basis functions H0..H3 at the chosen
-    u and the weighted sum ``P(u) = P0 H0 + h P0' H1 + h P1' H2 + P1 H3`` as a waterfall of
-    bars (h = segment length, P' = dP/dt: the slide's P'(u) is h P'). Below: velocity
+    u and the weighted sum ``P(u) = P0 H0 + h m0 H1 + h m1 H2 + P1 H3`` as a waterfall of
+    bars (h = segment length, m = dP/dt: the slide's P'(u) is h m). Below: velocity
     (continuous at the keys: C1) and acceleration (jumps: not C2). The matrix form
     ``[u^3, u^2, u, 1] @ M @ G`` is shown as numbers next to the controls.
     """
@@ -159,7 +162,7 @@ class HermiteExplorer(KeyedExplorer):
         limit = float(np.ceil(3.0 * max(1.0, steep, np.abs(self.tangents).max())))
         key = dropdown("key", [(f"key {i}", i) for i in range(n)], self.key)
         value = float_slider("value P", self.values[self.key], low, high, step)
-        tangent = float_slider("tangent P'", self.tangents[self.key], -limit, limit, 0.01)
+        tangent = float_slider("tangent m", self.tangents[self.key], -limit, limit, 0.01)
         scale = float_slider("tangent scale", self.scale, 0.0, 3.0, 0.05)
         segment = int_slider("segment i", self.segment, 0, n - 2)
         u = float_slider("u", self.u, 0.0, 1.0, 0.01)
@@ -201,7 +204,7 @@ class HermiteExplorer(KeyedExplorer):
 
     # -- mouse ------------------------------------------------------------------------------
     def handle_points(self) -> np.ndarray:
-        """Tangent handles: key ± reach * (1, P'), right ones first, shape (2n, 2)."""
+        """Tangent handles: key ± reach * (1, m), right ones first, shape (2n, 2)."""
         slopes = self.curve.tangents
         right = np.column_stack([self.times + self.reach, self.values + self.reach * slopes])
         left = np.column_stack([self.times - self.reach, self.values - self.reach * slopes])
@@ -240,7 +243,7 @@ class HermiteExplorer(KeyedExplorer):
 
     # -- drawing ----------------------------------------------------------------------------
     def segment_geometry(self) -> np.ndarray:
-        """``[P_i, h P'_i, h P'_{i+1}, P_{i+1}]`` of the chosen segment (the order of H0..H3):
+        """``[P_i, h m_i, h m_{i+1}, P_{i+1}]`` of the chosen segment (the order of H0..H3):
         the core's ``Hermite.segment_geometry`` (``hermite_matrix()`` order) reordered."""
         return self.curve.segment_geometry(self.segment)[[0, 1, 3, 2]]
 
@@ -330,7 +333,7 @@ class HermiteExplorer(KeyedExplorer):
                 f"{body}</table>"
             )
 
-        names = ["P<sub>0</sub>", "hP'<sub>0</sub>", "P<sub>1</sub>", "hP'<sub>1</sub>"]
+        names = ["P<sub>0</sub>", "hm<sub>0</sub>", "P<sub>1</sub>", "hm<sub>1</sub>"]
         terms = curves.hermite_basis(u) * self.segment_geometry()
         sums = signed_sum(terms)
         left = table([[num(x) for x in row]])
@@ -339,14 +342,14 @@ class HermiteExplorer(KeyedExplorer):
         return (
             "<div style='font-family:monospace;font-size:11px'>"
             f"<b>{html.escape(self.caption())}</b><br>"
-            f"P<sub>0</sub>H<sub>0</sub> + hP'<sub>0</sub>H<sub>1</sub> + "
-            f"hP'<sub>1</sub>H<sub>2</sub> + P<sub>1</sub>H<sub>3</sub> = {sums} = "
+            f"P<sub>0</sub>H<sub>0</sub> + hm<sub>0</sub>H<sub>1</sub> + "
+            f"hm<sub>1</sub>H<sub>2</sub> + P<sub>1</sub>H<sub>3</sub> = {sums} = "
             f"{num(terms.sum())}<br>"
             "<b>matrix form</b> [u<sup>3</sup> u<sup>2</sup> u 1] &middot; M &middot; G<br>"
             f"<div style='display:flex;align-items:center'>{left}{middle}{right}</div>"
             f"= {num(product)} &nbsp; (curve: P(t) = {num(value)})<br>"
             "<span style='color:#666'>h = t<sub>i+1</sub> &minus; t<sub>i</sub>; "
-            "hP' is the u-derivative</span></div>"
+            "m = dP/dt at a key; h m = dP/du</span></div>"
         )
 
 
@@ -360,3 +363,146 @@ def hermite_explorer(
 ) -> HermiteExplorer:
     """Hermite interpolation: drag keys and tangents, see the basis and the matrix form."""
     return HermiteExplorer(times, values, tangents, segment, u, tangent_scale)
+
+
+# -- the exercise: write the Hermite basis -----------------------------------------------------
+_WEIGHS = ("P_i", "h_i m_i", "h_i m_(i+1)", "P_(i+1)")  # what H0, H1, H2, H3 weigh
+
+
+def check_hermite_basis(fn: Callable) -> CheckResult:
+    """Check the exercise of lesson 02: ``fn(u)`` returns the lesson's ``[H0, H1, H2, H3](u)``,
+    shape ``u.shape + (4,)`` like ``kf.hermite_basis``.
+
+    Runs it on one u and on an array of u in [0, 1], compares with ``kf.hermite_basis`` and
+    names the typical mistakes: the weights in the matrix form's order (H2 and H3 swapped, the
+    slide's mix-up) or tangent weights swapped with value weights, a sign error in a tangent
+    weight, value weights H0 + H3 that do not sum to 1, no array support.
+    """
+    name = _name(fn)
+    result = CheckResult(f"Exercise, {name}(u)")
+    ran, got = _call(result, f"{name}(0.3)", fn, 0.3)
+    if not ran:
+        return result
+    one = _weights(result, got, (4,), f"{name}(0.3)")
+    if one is None or not _compare(result, one, np.array(0.3), "u = 0.3"):
+        return result
+    result.ok(f"one u: {name}(0.3) = {_fmt(one)}, the lesson's [H0, H1, H2, H3]")
+    u = np.linspace(0.0, 1.0, 21)
+    try:
+        got = fn(u.copy())
+    except Exception as exc:  # noqa: BLE001 - a check reports the student's error, never raises
+        return result.fail(
+            f"{name}(u) works for one u but raised {type(exc).__name__} for an array of 21 u: "
+            f"{exc}. Write it with numpy operations that work on a whole array (u**3, "
+            f"np.stack([...], axis=-1)), without math.*, float(u) or an if on u"
+        )
+    many = _weights(result, got, (21, 4), f"{name}(u) for an array of 21 u")
+    if many is None or not _compare(result, many, u, "u in [0, 1]"):
+        return result
+    result.ok("an array of 21 u in [0, 1]: shape (21, 4), equal to kf.hermite_basis(u)")
+    return result
+
+
+def _weights(result: CheckResult, got, shape: tuple, call: str) -> np.ndarray | None:
+    """The student's weights as a float array of ``shape``, or None with the problem noted."""
+    if got is None:
+        result.fail(f"{call} returned None: return the four weights")
+        return None
+    try:
+        array = np.asarray(got, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        result.fail(f"{call} returned {type(got).__name__}, not an array of numbers")
+        return None
+    if array.shape == shape[::-1] and len(shape) == 2:
+        result.fail(
+            f"{call} has shape {array.shape}, the weights along the first axis; like "
+            f"kf.hermite_basis, put them last, shape u.shape + (4,) = {shape}: "
+            f"np.stack([h0, h1, h2, h3], axis=-1)"
+        )
+        return None
+    if array.shape != shape:
+        hint = " (one u gave 4 weights: is it vectorized?)" if len(shape) == 2 else ""
+        result.fail(f"{call} has shape {array.shape}; expected {shape}{hint}")
+        return None
+    if not np.isfinite(array).all():
+        result.fail(f"{call} contains NaN or infinity")
+        return None
+    return array
+
+
+def _compare(result: CheckResult, got: np.ndarray, u: np.ndarray, where: str) -> bool:
+    """True when got equals the lesson's basis at u; otherwise note the mistake that explains
+    the difference."""
+    want = curves.hermite_basis(u)
+    if _close(got, want):
+        return True
+    for order in itertools.permutations(range(4)):
+        if order != (0, 1, 2, 3) and _close(got, want[..., order]):
+            result.fail(_order_message(order, where))
+            return False
+    for flipped in ((1,), (2,), (1, 2)):
+        signs = np.ones(4)
+        signs[list(flipped)] = -1.0
+        if _close(got * signs, want):
+            names = " and ".join(f"H{k}" for k in flipped)
+            result.fail(
+                f"at {where}: sign error in the tangent weight {names}: yours is -{names}. "
+                f"H1 = u^3 - 2u^2 + u >= 0 and H2 = u^3 - u^2 <= 0 on [0, 1] "
+                f"(dH1/du(0) = 1, dH2/du(1) = 1)"
+            )
+            return False
+    flat_u, flat_got, flat_want = u.reshape(-1), got.reshape(-1, 4), want.reshape(-1, 4)
+    values = flat_got[:, 0] + flat_got[:, 3]
+    if not _close(values, 1.0):
+        j = int(np.argmax(np.abs(values - 1.0)))
+        result.fail(
+            f"at {where}: the value weights must sum to 1, H0 + H3 = 1 for every u (equal "
+            f"values with zero tangents give a constant curve); at u = {flat_u[j]:g} yours "
+            f"sum to {values[j]:.3f}"
+        )
+    for k in range(4):
+        error = np.abs(flat_got[:, k] - flat_want[:, k])
+        if not _close(flat_got[:, k], flat_want[:, k]):
+            j = int(np.argmax(error))
+            result.fail(
+                f"at {where}: H{k} (the weight of {_WEIGHS[k]}) is off: at u = {flat_u[j]:g} "
+                f"yours is {flat_got[j, k]:.4g}, the lesson's {flat_want[j, k]:.4g}"
+            )
+    return False
+
+
+def _close(got, want) -> bool:
+    return bool(np.allclose(got, want, rtol=1e-9, atol=1e-9))
+
+
+def _order_message(order: tuple, where: str) -> str:
+    yours = ", ".join(f"H{k}" for k in order)
+    if order == (0, 1, 3, 2):
+        return (
+            f"at {where}: H2 and H3 are swapped: you return [{yours}], the order of the matrix "
+            f"form's G = [P_i, h_i m_i, P_(i+1), h_i m_(i+1)] (the slide's column mix-up); the "
+            f"lesson's weighted sum P_i H0 + h_i m_i H1 + h_i m_(i+1) H2 + P_(i+1) H3 takes "
+            f"[H0, H1, H2, H3]"
+        )
+    if {order[0], order[3]} & {1, 2}:
+        return (
+            f"at {where}: tangent weights swapped with value weights: you return [{yours}]. "
+            f"H0 and H3 weigh the values P_i, P_(i+1) (1 at one end, 0 at the other), H1 and "
+            f"H2 the tangents h_i m_i, h_i m_(i+1) (0 at both ends); return [H0, H1, H2, H3]"
+        )
+    return f"at {where}: the right weights in the wrong order [{yours}]; return [H0, H1, H2, H3]"
+
+
+register_solution(
+    "hermite_basis",
+    '''
+def hermite_basis(u):
+    """[H0, H1, H2, H3](u): the weights of P_i, h_i m_i, h_i m_(i+1), P_(i+1)."""
+    u = np.asarray(u, dtype=float)
+    h0 = 2 * u**3 - 3 * u**2 + 1
+    h1 = u**3 - 2 * u**2 + u
+    h2 = u**3 - u**2
+    h3 = -2 * u**3 + 3 * u**2
+    return np.stack([h0, h1, h2, h3], axis=-1)  # weights last: shape u.shape + (4,)
+''',
+)

@@ -1,4 +1,4 @@
-"""Lesson 06, matrix interpolation: lerping two rotation matrices entry by entry gives a
+"""Lesson 07, matrix interpolation: lerping two rotation matrices entry by entry gives a
 matrix that is no rotation (the mesh shrinks and shears); re-orthonormalizing repairs it.
 
 Every number shown comes from :mod:`kfanim.rotations` (``matrix_lerp``, ``orthonormality``,
@@ -198,5 +198,5 @@ class MatrixLerpExplorer(KeyPairExplorer):
 def matrix_lerp_explorer(
     start: ArrayLike | None = None, end: ArrayLike | None = None, u: float = 0.5, **options
 ) -> MatrixLerpExplorer:
-    """Lesson 06: interpolating two rotation matrices entry by entry, and repairing it."""
+    """Lesson 07: interpolating two rotation matrices entry by entry, and repairing it."""
     return MatrixLerpExplorer(start, end, u, **options)

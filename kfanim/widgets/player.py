@@ -1,4 +1,4 @@
-"""The Play button and frame slider shared by notebook 10's key-press explorer and the Studio."""
+"""The Play button and frame slider shared by notebook 11's key-press explorer and the Studio."""
 
 from __future__ import annotations
 

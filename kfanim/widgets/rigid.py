@@ -1,4 +1,4 @@
-"""Lesson 05, rotation matrices: a rigid transformation ``x -> R x + t`` and two in a row.
+"""Lesson 06, rotation matrices: a rigid transformation ``x -> R x + t`` and two in a row.
 
 Sliders show degrees (fixed angles for R), the API takes radians; every number shown comes
 from :mod:`kfanim.rotations`.
@@ -110,5 +110,5 @@ class RigidTransformExplorer(SceneExplorer):
 def rigid_transform_explorer(
     angles: ArrayLike = (0.5, 0.3, 0.0), translation: ArrayLike = (0.0, 0.0, 0.0), **options
 ) -> RigidTransformExplorer:
-    """Lesson 05: a rigid transformation and the composition of two (angles in radians)."""
+    """Lesson 06: a rigid transformation and the composition of two (angles in radians)."""
     return RigidTransformExplorer(angles, translation, **options)

@@ -1,4 +1,4 @@
-"""Lesson 09, quaternions and slerp: the same two key orientations interpolated four ways
+"""Lesson 10, quaternions and slerp: the same two key orientations interpolated four ways
 (matrix lerp, lerp + re-orthonormalization, Euler-angle lerp, slerp), with the angular speed
 of each over u: only slerp turns at a constant rate.
 
@@ -26,7 +26,7 @@ __all__ = [
     "orientation_track",
 ]
 
-#: The four ways of lesson 09 to interpolate two key orientations: label -> Track interpolation.
+#: The four ways of lesson 10 to interpolate two key orientations: label -> Track interpolation.
 ORIENTATION_METHODS = {
     "matrix lerp": "matrix-lerp",
     "lerp + re-orthonormalize": "matrix-lerp-reortho",
@@ -115,5 +115,5 @@ class InterpolationComparisonExplorer(KeyPathsExplorer):
 def interpolation_comparison_explorer(
     start: ArrayLike | None = None, end: ArrayLike | None = None, order: str = "yxz", **options
 ) -> InterpolationComparisonExplorer:
-    """Lesson 09: four interpolations of the same two keys, with their angular speed over u."""
+    """Lesson 10: four interpolations of the same two keys, with their angular speed over u."""
     return InterpolationComparisonExplorer(start, end, order, **options)

@@ -3,7 +3,7 @@
 A student moves the "value P" slider with the keyboard and drags a key with the mouse; the
 plot must change, the explorer's state must follow, and no cell may show an error. A tangent
 handle dragged with the mouse gives the key the slope from the key to the pointer (the
-"tangent P'" slider shows it); with the tangent scale at 0 the drag is refused with a message
+"tangent m" slider shows it); with the tangent scale at 0 the drag is refused with a message
 saying why. In the linear explorer the time slider (keyboard, a typed number) shows the
 segment and its local parameter u of that time, and the interpolated value, in the readout.
 
@@ -223,7 +223,7 @@ def shown_key(explorer) -> str:
 
 
 def drag_tangent_handle(page, explorer, canvas, shots) -> None:
-    tangent = explorer.locator(".widget-slider", has_text="tangent P'")
+    tangent = explorer.locator(".widget-slider", has_text="tangent m")
     start = kernel_eval(page, HANDLES)
     box = canvas.bounding_box()
     fx, fy = start["handles"][1]  # the right handle of key 1

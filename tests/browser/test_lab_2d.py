@@ -556,3 +556,62 @@ print(0)""",
     assert len(moves) >= 2 and moves[-1][0] == 2, moves
     assert held[1] == pytest.approx(moves[-1][2], abs=1e-9)  # the value: no slider shows it
     assert held[0] == pytest.approx(moves[-1][1], abs=1e-9), (held, moves[-3:])
+
+
+# -- 05: timing -----------------------------------------------------------------------------------
+@needs("05_timing")
+def test_lesson_05_timing_keys_follow_and_catmull_rom_moves_back(page, jupyterlab, shots):
+    run_notebook(page, jupyterlab, "05_timing")
+    explorer, canvas = mark_explorer(page, "TimingExplorer")
+    first = settle(page, canvas)
+    shots.take(explorer, "run-all")
+    time_slider = slider(explorer, "time t (s)")
+    start_t = ask(page, "_e.t")
+    assert readout(time_slider) == f"{start_t:.2f}"
+
+    # 1. the keyboard scrubs time: the three objects move, the readout follows
+    press(time_slider, "ArrowRight", 50)
+    assert eventually(page, lambda: abs(ask(page, "_e.t") - (start_t + 0.5)) < 1e-9)
+    stepped = settle(page, canvas)
+    assert screenshot_changes(first, stepped) > 0.001
+    share = ask(page, "float(_e.curve(_e.t))")
+    assert f"t = {start_t + 0.5:.2f} s: your timing has covered {100 * share:.1f} %" in text_of(
+        explorer
+    )
+
+    # 2. key 2 of the timing curve dragged up 30 px: under the pointer, the sliders show it
+    _, pixel, _ = key_expressions("curve", KEYS, 2)
+    before = ask(page, "[float(_e.times[2]), float(_e.values[2])]")
+    assert_drag_follows(page, canvas, pixel, ask(page, pixel), (0, -30), shots, "key-2-up")
+    after = ask(page, "[float(_e.times[2]), float(_e.values[2])]")
+    assert after[1] > before[1] and after[0] == pytest.approx(before[0], abs=0.02)
+    assert chosen(explorer, "key") == "key 2"
+    assert readout(slider(explorer, "its share")) == f"{after[1]:.2f}"
+
+    # 3. the last key cannot move in time: a drag sideways leaves it where it is
+    _, last_pixel, _ = key_expressions("curve", KEYS, 4)
+    end = ask(page, "[float(_e.times[4]), float(_e.values[4])]")
+    start = at(canvas, ask(page, last_pixel))
+    drag(page, start, [(start[0] - 40, start[1])])
+    settle(page, canvas)
+    moved = ask(page, "[float(_e.times[4]), float(_e.values[4])]")
+    assert moved[0] == end[0] and moved[1] == pytest.approx(end[1], abs=0.02)
+    assert message(explorer) == ""
+
+    # 4. Catmull-Rom tangents: the object moves backwards near the end, and the readout says so
+    toggle(explorer, "Catmull-Rom")
+    assert eventually(page, lambda: ask(page, "_e.rule") == "quadratic")
+    backwards = ask(
+        page,
+        "[float(t) for t in _kf_np.linspace(_e.times[0], _e.times[-1], 801)"
+        " if _e.motion.speed(float(t)) < 0]",
+    )
+    assert backwards, "with Catmull-Rom tangents the timing curve should overshoot"
+    target = round(backwards[len(backwards) // 2], 2)
+    type_into(time_slider, f"{target:.2f}")
+    assert eventually(page, lambda: "moving backwards" in text_of(explorer)), text_of(explorer)
+    settle(page, canvas)
+    shots.take(explorer, "catmull-rom-backwards")
+    toggle(explorer, "monotone")
+    assert eventually(page, lambda: "moving backwards" not in text_of(explorer))
+    no_errors(page, explorer)

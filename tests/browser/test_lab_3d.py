@@ -1,4 +1,4 @@
-"""Drag-to-turn, wheel zoom and double-click reset in the 3D views of lessons 05-09, in JupyterLab.
+"""Drag-to-turn, wheel zoom and double-click reset in the 3D views of lessons 06-10, in JupyterLab.
 
 One test per notebook (each Run All costs 10-20 s) drives every 3D explorer of that notebook the
 way a student does, with the real mouse (Playwright's ``page.mouse``: move, down, moves in steps,
@@ -13,7 +13,7 @@ And once per explorer: a drag that ends outside the picture keeps turning (the p
 captured) and is released when the button is (a move afterwards turns nothing); the wheel zooms
 (the view angle narrows); a double click puts the camera back where it started.
 
-Lesson 08's gimbal explorer (the first one) is driven by test_lab_08.py; lesson 10 and the
+Lesson 09's gimbal explorer (the first one) is driven by test_lab_09.py; lesson 11 and the
 Studio have their own files.
 """
 
@@ -209,27 +209,27 @@ def run_notebook(page, jupyterlab, notebook: str):
 
 
 def test_lesson_05_drag_turns_the_rigid_transform_view(jupyterlab, page, shots):
-    run_notebook(page, jupyterlab, "05_rotation_matrices")
+    run_notebook(page, jupyterlab, "06_rotation_matrices")
     drive_views(page, shots, ["RigidTransformExplorer"], ["RigidTransformExplorer"])
 
 
 def test_lesson_06_drag_turns_the_matrix_interpolation_views(jupyterlab, page, shots):
-    run_notebook(page, jupyterlab, "06_matrix_interpolation")
+    run_notebook(page, jupyterlab, "07_matrix_interpolation")
     drive_views(page, shots, ["MatrixLerpExplorer"], ["MatrixLerpExplorer"])
 
 
 def test_lesson_07_drag_turns_every_angles_view(jupyterlab, page, shots):
-    run_notebook(page, jupyterlab, "07_fixed_and_euler_angles")
+    run_notebook(page, jupyterlab, "08_fixed_and_euler_angles")
     names = ["AnglesExplorer", "FixedEulerExplorer"]
     drive_views(page, shots, names, ["AnglesExplorer", "AnglesExplorer", "FixedEulerExplorer"])
 
 
 def test_lesson_08_drag_turns_the_euler_interpolation_views(jupyterlab, page, shots):
-    run_notebook(page, jupyterlab, "08_gimbal_lock")
+    run_notebook(page, jupyterlab, "09_gimbal_lock")
     drive_views(page, shots, ["EulerInterpolationExplorer"], ["EulerInterpolationExplorer"])
 
 
 def test_lesson_09_drag_turns_the_interpolation_comparison_views(jupyterlab, page, shots):
-    run_notebook(page, jupyterlab, "09_quaternions_and_slerp")
+    run_notebook(page, jupyterlab, "10_quaternions_and_slerp")
     names = ["InterpolationComparisonExplorer"]
     drive_views(page, shots, names, names)

@@ -1,5 +1,5 @@
 """Readable in a real JupyterLab and chromium: no control label cut off ("number of ke..."), and
-lesson 07's angle sliders kept together (never one alone on a second row).
+lesson 08's angle sliders kept together (never one alone on a second row).
 
 Measured in the page, in the font chromium really uses: an element whose text is wider than
 its box (``scrollWidth > clientWidth``) shows an ellipsis.
@@ -48,11 +48,11 @@ ANGLE_SLIDERS_JS = """() => {
     "notebook",
     [
         "04_global_methods",
-        "05_rotation_matrices",
-        "06_matrix_interpolation",
-        "07_fixed_and_euler_angles",
-        "08_gimbal_lock",
-        "09_quaternions_and_slerp",
+        "06_rotation_matrices",
+        "07_matrix_interpolation",
+        "08_fixed_and_euler_angles",
+        "09_gimbal_lock",
+        "10_quaternions_and_slerp",
     ],
 )
 def test_no_control_label_is_cut_off(page, jupyterlab, shots, notebook):
@@ -64,7 +64,7 @@ def test_no_control_label_is_cut_off(page, jupyterlab, shots, notebook):
     page.wait_for_timeout(1000)
     shots.take(page, "run-all")
     cut = page.evaluate(CUT_LABELS_JS)
-    if notebook.startswith("07"):
+    if notebook.startswith("08"):
         boxes = page.evaluate(ANGLE_SLIDERS_JS)
         assert len(boxes) >= 3, boxes
         for first in range(0, len(boxes) - 2, 3):  # alpha, beta, gamma of one explorer
@@ -74,7 +74,7 @@ def test_no_control_label_is_cut_off(page, jupyterlab, shots, notebook):
             explorer = page.locator(".kfanim-explorer").filter(has_text="fixed order").first
             explorer.scroll_into_view_if_needed()
             shots.take(explorer, "fixed-euler-controls")
-    if notebook.startswith("08"):  # the gauge says what its 0 and 1 mean, beside it
+    if notebook.startswith("09"):  # the gauge says what its 0 and 1 mean, beside it
         gimbal = page.locator(".kfanim-explorer").filter(has_text="pitch to 90").first
         gimbal.scroll_into_view_if_needed()
         scale = gimbal.get_by_text("0\u00a0=\u00a0free, 1\u00a0=\u00a0locked").first

@@ -1,4 +1,4 @@
-"""Notebook 10 in JupyterLab, in Debian's chromium: run all cells, a key press, play, scrub;
+"""Notebook 11 in JupyterLab, in Debian's chromium: run all cells, a key press, play, scrub;
 drag, zoom and double click in both views of the key-press explorer.
 
 The key press goes to the 3D view of the key-press explorer: the mouse points at it (ipyevents
@@ -26,7 +26,7 @@ from .test_voila_studio import looks_rendered, play_pause_and_scrub
 
 
 def test_lesson_10_key_press_play_and_scrub(jupyterlab, page, shots):
-    open_notebook(page, jupyterlab, "10_application")
+    open_notebook(page, jupyterlab, "11_application")
     run_all_cells(page)
     assert errors_on_page(page) == []
     explorer = page.locator(".kfanim-keypress").first
@@ -67,7 +67,7 @@ print(_json.dumps({"time": float(_e.time), "action": _e.last_action, "error": _e
 def test_lesson_10_both_views_turn_zoom_and_reset_and_a_click_takes_the_keys(
     jupyterlab, page, shots
 ):
-    open_notebook(page, jupyterlab, "10_application")
+    open_notebook(page, jupyterlab, "11_application")
     run_all_cells(page)
     assert errors_on_page(page) == []
     since = min(notebook_state(page)["counts"])

@@ -1,4 +1,4 @@
-"""Lesson 08 in a real JupyterLab and chromium: run all cells, turn the gimbal's pitch.
+"""Lesson 09 in a real JupyterLab and chromium: run all cells, turn the gimbal's pitch.
 
 The student moves the pitch slider of the gimbal explorer with the keyboard. Its 3D view (the
 rendered picture of the scene: the tests run the "image" 3D backend) must change, and must show
@@ -29,7 +29,7 @@ from .conftest import (
     wait_until_stable,
 )
 
-NOTEBOOK = "08_gimbal_lock"
+NOTEBOOK = "09_gimbal_lock"
 REPO = Path(__file__).resolve().parents[2]
 
 pytestmark = pytest.mark.skipif(
