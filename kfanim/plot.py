@@ -26,7 +26,8 @@ from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
-#: The notebooks' static figures: drawn in kfanim.figures, offered here too (``__getattr__``).
+#: The notebooks' static figures: drawn in kfanim.figures and kfanim.figures_global, offered
+#: here too (``__getattr__``; tests/test_plot.py keeps this list complete).
 _FIGURES = (
     "inbetween_figure",
     "linear_figure",
@@ -37,6 +38,12 @@ _FIGURES = (
     "runge_figure",
     "de_casteljau_figure",
     "continuity_figure",
+    "catmull_rom_paths_figure",
+    "bspline_basis_figure",
+    "de_boor_figure",
+    "hermite_bezier_figure",
+    "end_conditions_figure",
+    "overshoot_figure",
 )
 
 __all__ = [

@@ -252,3 +252,15 @@ def test_continuity_figure_shows_c0_c1_c2():
     assert jumps(cr_acceleration).min() > 0.1
     assert jumps(spline_acceleration).max() < 1e-4
     rendered(fig)
+
+
+def test_plot_offers_every_static_figure_of_the_figure_modules():
+    import importlib
+
+    drawn = set()
+    for name in plot._FIGURE_MODULES:
+        module = importlib.import_module(f"kfanim.{name}")
+        drawn |= {n for n in module.__all__ if n.endswith("_figure")}
+    assert set(plot._FIGURES) == drawn
+    for name in drawn:
+        assert callable(getattr(plot, name)) and name in dir(plot) and name in plot.__all__
