@@ -215,9 +215,16 @@ def test_end_keys_use_the_one_sided_chord_slope_under_both_rules():
 @pytest.mark.parametrize(
     ("bad", "message"),
     [
-        ("chordal", "tangents must be one of 'quadratic', 'finite-difference', 'monotone'; got 'chordal'"),
+        (
+            "chordal",
+            "tangents must be one of 'quadratic', 'finite-difference', 'monotone'; got 'chordal'",
+        ),
         ("Quadratic", "got 'Quadratic'"),
-        (None, "tangents must name a rule, one of 'quadratic', 'finite-difference', 'monotone'; got None"),
+        (
+            None,
+            "tangents must name a rule, one of 'quadratic', 'finite-difference', 'monotone'; "
+            "got None",
+        ),
         ([0.0, 1.0, 0.0], "for tangents given as numbers use kf.Hermite"),
     ],
 )

@@ -26,7 +26,7 @@ from kfanim import figures, widgets
 
 MIN_PX = 11.0
 WIDGET_FONT_PX = 13.0  # --jp-widgets-font-size in JupyterLab (ipywidgets 8)
-EXPLORERS = sorted(name for name in widgets.__all__ if name.endswith("_explorer"))
+EXPLORERS = sorted(n for n in widgets.__all__ if n.endswith(("_explorer", "_inline")))
 
 # The lessons' own arguments (notebooks 01-04), so the figures are the ones students see.
 STATIC = {

@@ -43,7 +43,7 @@ WEIRD = [
     True,
 ]
 
-EXPLORERS = sorted(name for name in widgets.__all__ if name.endswith("_explorer"))
+EXPLORERS = sorted(n for n in widgets.__all__ if n.endswith(("_explorer", "_inline")))
 
 
 # -- helpers -----------------------------------------------------------------------------------

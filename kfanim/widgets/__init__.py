@@ -23,6 +23,8 @@ from .global_curves import *  # noqa: F403
 from .global_curves import __all__ as _global_curves_all
 from .hermite import *  # noqa: F403
 from .hermite import __all__ as _hermite_all
+from .inline import *  # noqa: F403
+from .inline import __all__ as _inline_all
 from .linear import *  # noqa: F403
 from .linear import __all__ as _linear_all
 from .local_global import *  # noqa: F403
@@ -48,6 +50,7 @@ __all__ = [
     *_global_curves_all,
     *_local_global_all,
     *_timing_all,
+    *_inline_all,
     "SceneExplorer",  # the orientation explorers, lessons 06-10
     *_rigid_all,
     *_matrix_lerp_all,

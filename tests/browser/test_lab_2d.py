@@ -308,6 +308,21 @@ def test_lesson_01_avars_explorer_scrubs_plays_on_from_the_slider(page, jupyterl
     assert readout(time_slider) == f"{end:.2f}"
     no_errors(page, explorer)
 
+    # 5. the small figure at the sentence on in-betweens: its frame-rate slider, by keyboard
+    inline, inline_canvas = mark_explorer(page, "InbetweensInline")
+    before = settle(page, inline_canvas)
+    rate = slider(inline, "frames per s")
+    fps = ask(page, "_e.fps")
+    press(rate, "ArrowRight", 2)
+    assert eventually(page, lambda: ask(page, "_e.fps") == fps + 2)
+    after = settle(page, inline_canvas)
+    assert screenshot_changes(before, after) > 0.0005
+    frames = ask(page, "len(_e.artists['frames'].get_xdata())")
+    assert frames == ask(page, "int(round((_e.curve.times[-1] - _e.curve.times[0]) * _e.fps)) + 1")
+    assert f"({frames} frames in" in text_of(inline)
+    shots.take(inline, "inbetweens-more-frames")
+    no_errors(page, inline)
+
 
 def chosen(explorer, label_text: str) -> str:
     """The option a dropdown shows."""
@@ -614,4 +629,14 @@ def test_lesson_05_timing_keys_follow_and_catmull_rom_moves_back(page, jupyterla
     shots.take(explorer, "catmull-rom-backwards")
     toggle(explorer, "monotone")
     assert eventually(page, lambda: "moving backwards" not in text_of(explorer))
+
+    # 5. the small easing figure: a click on "ease-in" moves the spacing dots
+    inline, inline_canvas = mark_explorer(page, "EasingInline")
+    before = settle(page, inline_canvas)
+    toggle(inline, "ease-in")
+    assert eventually(page, lambda: ask(page, "_e.easing") == "ease-in")
+    after = settle(page, inline_canvas)
+    assert screenshot_changes(before, after) > 0.0005
+    assert "E(u) = 2u^2 - u^3" in text_of(inline)
+    shots.take(inline, "ease-in")
     no_errors(page, explorer)
