@@ -145,6 +145,24 @@ def unreadable(explorer) -> list[str]:
 
 # -- 1. a dragged handle stays under the pointer, and at the edge past it ----------------------
 
+
+def data_range(ax) -> np.ndarray:
+    """The x and y ranges of the data drawn in ``ax``: lines (curves, keys) and arrows."""
+    xy = [
+        np.column_stack([line.get_xdata(), line.get_ydata()]).astype(float)
+        for line in ax.lines
+        if line.get_visible() and line.get_transform() == ax.transData and len(line.get_xdata())
+    ]
+    for arrows in ax.collections:  # tangent arrows (quiver, in data units): their tips too
+        if hasattr(arrows, "U") and arrows.get_visible():
+            base = np.column_stack([np.ravel(arrows.X), np.ravel(arrows.Y)]).astype(float)
+            tips = base + np.column_stack([np.ravel(arrows.U), np.ravel(arrows.V)])
+            xy += [base, tips]
+    points = np.concatenate(xy) if xy else np.zeros((1, 2))
+    points = points[np.isfinite(points).all(axis=1)]
+    return np.ptp(points, axis=0)
+
+
 pointer_step = st.one_of(
     st.none(),  # the pointer left the figure (matplotlib gives x = y = None)
     st.tuples(st.floats(-3.0, 4.0), st.floats(-3.0, 4.0)),  # in units of the axes' box
@@ -194,7 +212,12 @@ def test_a_dragged_handle_follows_the_pointer_and_never_runs_away(name, data, of
     assert np.all(np.isfinite([x0, x1, y0, y1]))
     assert x0 <= last[0] <= x1 and y0 <= last[1] <= y1  # visible after the refit
     spans = np.array([x1 - x0, y1 - y0]) / np.ptp(np.array(limits), axis=1)
-    assert np.all(spans < 4.0), spans  # grown by a bounded rule, not run away
+    # grown by a bounded rule, not run away: at most 4 times the view before the drag, or, when
+    # the curve itself got that tall (a key close in time to its neighbour gives a steep
+    # Catmull-Rom tangent and a big swing), the curve's own range with fit_limits' room
+    # (fit_limits: the data's span plus margin + headroom on each side, after EDGE_GROWTH)
+    tall = 1.0 + EDGE_GROWTH + data_range(ax) * 2.1 / np.ptp(np.array(limits), axis=1)
+    assert np.all((spans < 4.0) | (spans <= tall)), (spans, tall)
     assert not unreadable(explorer)
     # the state after the release is sane: the next drag picks the handle and it follows
     start = pixel_of(ax, last)

@@ -196,8 +196,10 @@ def test_studio_timeline_and_graph_editor_keys_follow_the_mouse(voila, page, sho
     shots.take(figure, "timeline-key-dragged")
     page.mouse.up()
     settle(page, figure)
+    near = 1.0 / FPS + 1.0 / per_second
+    wait_for(page, lambda: abs(key_time(studio) - (t3 + 0.5)) <= near)  # a busy kernel: later
     moved = key_time(studio)
-    assert abs(moved - (t3 + 0.5)) <= 1.0 / FPS + 1.0 / per_second, (t3, moved)
+    assert abs(moved - (t3 + 0.5)) <= near, (t3, moved)
     assert abs(moved * FPS - round(moved * FPS)) < 1e-6  # snapped to a frame
     assert "throttle key 4 of 6" in key_label(studio)
     row = timeline_rows(figure)[3]
@@ -216,9 +218,11 @@ def test_studio_timeline_and_graph_editor_keys_follow_the_mouse(voila, page, sho
     shots.take(page, "timeline-key-dragged-out-of-the-figure")
     page.mouse.up()
     settle(page, figure)
-    left_at = key_time(studio)
     expected = moved + 0.25 + 20 / per_second  # the pointer's time when released
-    assert abs(left_at - expected) <= 2.0 / FPS + 1.0 / per_second, (moved, left_at)
+    near = 2.0 / FPS + 1.0 / per_second
+    wait_for(page, lambda: abs(key_time(studio) - expected) <= near)
+    left_at = key_time(studio)
+    assert abs(left_at - expected) <= near, (moved, left_at)
     page.mouse.move(start[0] - 60, start[1])  # no button: the drag has ended
     page.mouse.move(start[0] - 80, start[1], steps=5)
     page.wait_for_timeout(800)
