@@ -155,7 +155,7 @@ def data_range(ax) -> np.ndarray:
     ]
     for arrows in ax.collections:  # tangent arrows (quiver, in data units): their tips too
         if hasattr(arrows, "U") and arrows.get_visible():
-            base = np.column_stack([np.ravel(arrows.X), np.ravel(arrows.Y)]).astype(float)
+            base = np.asarray(arrows.get_offsets(), dtype=float).reshape(-1, 2)
             tips = base + np.column_stack([np.ravel(arrows.U), np.ravel(arrows.V)])
             xy += [base, tips]
     points = np.concatenate(xy) if xy else np.zeros((1, 2))
