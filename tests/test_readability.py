@@ -324,6 +324,7 @@ def test_explorer_readouts_print_numbers_for_reading(name):
     e = explorer(name)
     assert readouts(e.view)
     assert not unreadable_numbers(e.view)
+    assert not [text for text in readouts(e.view) if "$" in text]  # no raw LaTeX in HTML
 
 
 # -- the static lesson figures ----------------------------------------------------------------

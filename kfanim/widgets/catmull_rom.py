@@ -255,7 +255,7 @@ class CatmullRomExplorer(KeyedExplorer):
         a["keys"].set_data(times, values)
         a["selected"].set_data([times[self.key]], [values[self.key]])
         text = html.escape(self.caption()).replace(chr(10), "<br>")
-        text = text.replace(f"$P&#x27;_{{{self.key}}}$", f"P&#x27;<sub>{self.key}</sub>")
+        text = text.replace(f"$m_{{{self.key}}}$", f"m<sub>{self.key}</sub>")
         self.readout.value = f"<div style='font-family:monospace;font-size:12px'>{text}</div>"
         self._set_derivatives()
         ax = self.axes["curve"]

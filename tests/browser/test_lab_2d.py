@@ -140,8 +140,8 @@ def type_into(control, text: str) -> None:
     number)."""
     field = control.locator(".widget-readout").first
     field.click()
-    field.press("Control+A")
-    field.type(text)
+    field.fill(text)  # replaces the readout's text at once (a select-all could miss on a busy page)
+    assert field.inner_text().strip() == text, field.inner_text()
     field.press("Enter")
 
 
