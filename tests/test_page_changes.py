@@ -1,9 +1,10 @@
 """Changes from the page are handled after the message that brought them, coalesced.
 
-In a kernel (a running event loop), a control moved in the browser and a pointer event on a
-canvas are handed to the loop (``Explorer.later``, ``FrameCanvas._queue_event``): the kernel
-answers the message at once, so the page sends the next value while this one is drawn, and a
-burst of values costs one update with the newest. These tests run the explorers inside an
+In a kernel (a running event loop), a control of a 3D explorer moved in the browser and a
+pointer event on a canvas are handed to the loop (``Explorer.later``,
+``FrameCanvas._queue_event``): the kernel answers the message at once, so the page sends the
+next value while this one is drawn, and a burst costs one update with the newest. The 2D
+figures' sliders are handled inside the message (measured faster there). These tests run the explorers inside an
 event loop, feed them page messages as ipywidgets and the canvas script deliver them, and check
 that the end state is exactly what handling every message at once would give, that nothing is
 handled twice or lost, and that changes from code are still applied at once.
@@ -45,25 +46,15 @@ def test_from_page_tells_a_page_change_from_a_change_made_in_code():
     assert seen == [False, True]
 
 
-def test_a_burst_of_slider_values_from_the_page_costs_one_update_with_the_newest():
+def test_a_figure_explorer_applies_a_page_value_at_once():
+    """2D figures update inside the message (measured faster there than after it)."""
+
     async def main():
         explorer = kw.hermite_explorer()
         slider, key = explorer.controls["value"], explorer.key
-        start = float(explorer.values[key])
-        blits = []
-        original = explorer.update
-        explorer.update = lambda full=False: (blits.append(full), original(full))[1]
-        values = [start + k * slider.step for k in (1, 2, 3, 4)]
-        for value in values:
-            _from_page(slider, value)
-        assert explorer.values[key] == start  # not yet: after the messages
-        assert blits == []
-        await _turn()
-        assert explorer.values[key] == pytest.approx(values[-1])
-        assert len(blits) == 1  # one update for the burst
-        # a change made in code is applied at once, as always
-        slider.value = start
-        assert explorer.values[key] == pytest.approx(start)
+        value = float(explorer.values[key]) + slider.step
+        _from_page(slider, value)
+        assert explorer.values[key] == pytest.approx(value)
 
     asyncio.run(main())
 

@@ -21,7 +21,7 @@ from numpy.typing import ArrayLike
 
 from .. import plot
 from ..plot import COLORS
-from ._base import Explorer, from_page, guarded
+from ._base import Explorer, guarded
 
 DPI = 80  # small canvases: fast blits, room for the controls
 SAMPLES = 360  # samples per drawn curve
@@ -205,7 +205,6 @@ class FigureExplorer(Explorer):
         self.controls: dict[str, widgets.Widget] = {}
         self.artists: dict[str, object] = {}
         self._quiet_depth = 0
-        self._later_olds: dict[str, object] = {}  # the value before a burst of page changes
         with plot.lesson_style():
             self.figure = plot.new_figure(self.figsize, dpi=DPI)
         self.blitter: plot.Blitter | None = None
@@ -231,19 +230,9 @@ class FigureExplorer(Explorer):
             shown = [v for v, at in getattr(widget, "_kfanim_shown", ()) if now - at < ECHO_SECONDS]
             if any(_is_rounding_echo(widget, change["new"], value) for value in shown):
                 return  # the page sent back what the kernel showed, rounded to its step
-            if from_page(change):
-                old = self._later_olds.setdefault(name, change["old"])
-                merged = {**change, "old": old}
-
-                def job() -> None:
-                    self._later_olds.pop(name, None)
-                    handler(merged)
-
-                if self.later(("control", name), job):
-                    return  # after this message (see Explorer.later)
-            else:  # set from code: newer than any page value still waiting
-                self.cancel_later(("control", name))
-            self._later_olds.pop(name, None)
+            # Handled inside the message, at once: handing a 2D figure's slider values to the
+            # event loop (as the 3D scenes do, Explorer.later) measured slower in Chromium on 2
+            # cores (02's slider drags 20 -> 13-17 pictures/s): more messages, no more pictures.
             handler(change)
 
         widget.observe(on_value, names="value")
