@@ -4,8 +4,9 @@ In a kernel (a running event loop), a control of a 3D explorer moved in the brow
 pointer event on a canvas are handed to the loop (``Explorer.later``,
 ``FrameCanvas._queue_event``): the kernel answers the message at once, so the page sends the
 next value while this one is drawn, and a burst costs one update with the newest. The 2D
-figures' sliders are handled inside the message (measured faster there). These tests run the explorers inside an
-event loop, feed them page messages as ipywidgets and the canvas script deliver them, and check
+figures' sliders are handled inside the message (measured faster there). These tests run the
+explorers inside an event loop, feed them page messages as ipywidgets and the canvas script
+deliver them, and check
 that the end state is exactly what handling every message at once would give, that nothing is
 handled twice or lost, and that changes from code are still applied at once.
 """
