@@ -4,23 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from matplotlib.backend_bases import MouseEvent
+from test_widgets_curves import drag
 
 from kfanim import widgets
-
-
-def mouse(explorer, kind: str, ax, x: float, y: float, button=1) -> None:
-    px, py = ax.transData.transform((x, y))
-    event = MouseEvent(kind, explorer.figure.canvas, px, py, button=button)
-    explorer.figure.canvas.callbacks.process(kind, event)
-
-
-def drag(explorer, ax, start, end, steps: int = 4) -> None:
-    mouse(explorer, "button_press_event", ax, *start)
-    for k in range(1, steps + 1):
-        point = np.asarray(start) + k / steps * (np.asarray(end) - np.asarray(start))
-        mouse(explorer, "motion_notify_event", ax, *point, button=None)
-    mouse(explorer, "button_release_event", ax, *end)
 
 
 def share_of(explorer, name: str, t: float) -> float:
@@ -63,7 +49,7 @@ def test_dragging_a_key_of_the_timing_curve_moves_it_under_the_pointer():
     e = widgets.timing_explorer()
     ax = e.axes["curve"]
     start = (float(e.times[2]), float(e.values[2]))
-    drag(e, ax, start, (2.3, 0.5))
+    drag(e, ax, start, (2.3, 0.5), steps=4)
     assert e.last_error is None
     assert (e.times[2], e.values[2]) == pytest.approx((2.3, 0.5), abs=0.02)
     assert e.key == 2 and e.controls["time"].value == pytest.approx(e.times[2])
@@ -74,7 +60,7 @@ def test_the_end_keys_move_up_and_down_only():
     e = widgets.timing_explorer()
     ax = e.axes["curve"]
     last = e.times.size - 1
-    drag(e, ax, (float(e.times[last]), float(e.values[last])), (3.5, 0.9))
+    drag(e, ax, (float(e.times[last]), float(e.values[last])), (3.5, 0.9), steps=4)
     assert e.times[last] == 4.0 and e.values[last] == pytest.approx(0.9, abs=0.02)
     e.controls["key"].value = 0
     times = e.times.copy()

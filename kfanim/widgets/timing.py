@@ -272,8 +272,7 @@ class TimingExplorer(KeyedExplorer):
         a["spacing"].set_color(_MOTION_COLORS[self.spacing])
         samples = np.linspace(t0, t1, SAMPLES)
         a["curve"].set_data(samples, self.curve(samples))
-        naive_points = self.path(self.naive_parameter(samples))
-        a["naive_share"].set_data(samples, self._shares(naive_points, samples))
+        a["naive_share"].set_data(samples, self._shares(samples))
         a["keys"].set_data(self.times, self.values)
         a["selected"].set_data([self.times[self.key]], [self.values[self.key]])
         a["cursor"].set_xdata([t, t])
@@ -287,7 +286,7 @@ class TimingExplorer(KeyedExplorer):
         self.readout.value = self._readout()
         self._draw(full or changed)
 
-    def _shares(self, points: np.ndarray, t: np.ndarray) -> np.ndarray:
+    def _shares(self, t: np.ndarray) -> np.ndarray:
         """The share of the path covered by the path-parameter motion at times ``t``."""
         return self.motion.arc.length_at(self.naive_parameter(t)) / self.motion.length
 
