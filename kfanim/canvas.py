@@ -14,7 +14,14 @@ which swallowed the 3D views' drag-to-turn. Here:
   copied, so it may be a live buffer that changes later). For figures, only the pixels that
   differ from what the browser already has are sent: their bounding box, as zlib-compressed
   RGBA (lossless). 3D scenes get whole JPEG frames (a crop of a lossy picture would leave
-  artefacts around it). At most ``MAX_IN_FLIGHT`` frames are on their way; the browser
+  artefacts around it).
+- **Layers.** A figure's frame also carries a *layer*: its moving artists as drawing commands
+  (``kfanim.vector_layer``), which the page draws over the picture with its canvas 2D API. A
+  ``kfanim.plot.Blitter`` update sends only the layer (``FigureWidget.show_layer``): no Agg
+  drawing, no pixels compared, compressed or inflated. Measured in JupyterLab in Chromium on 2
+  cores, key drags went from 13-20 to 24-41 pictures per second and slider steps from 46-64 ms
+  to 30-45 ms (``python -m benchmarks --only browser``).
+- **Flow.** At most ``MAX_IN_FLIGHT`` frames are on their way; the browser
   acknowledges what it has drawn, and a picture pushed meanwhile waits (a newer one replaces
   it), so a slow browser sees fewer, newer frames and never a backlog. The browser decodes
   each frame off its main thread and draws every frame it gets, in order.
@@ -25,8 +32,10 @@ which swallowed the 3D views' drag-to-turn. Here:
   "buttons", "dy", "key", "shift", "ctrl", "alt", "meta"}``. At most two input events are on their
   way: while the kernel handles them, the browser keeps only the newest pointer position.
 
-Protocol (custom messages): kernel -> browser ``{"type": "frame", "seq", "x", "y", "width",
-"height", "mime", "ack"}`` with the encoded picture as buffer, and ``{"type": "done", "count"}``
+Protocol (custom messages): kernel -> browser ``{"type": "frame", "seq", "x", "y", "rows",
+"width", "height", "mime", "ack"}`` with the encoded picture as buffer (empty when ``rows`` is
+0: the picture is unchanged) and, for figures, ``"layer"`` (the commands) with two more buffers
+(the layer's float32 vertices and uint8 path codes), and ``{"type": "done", "count"}``
 for each input event taken (``count`` of them, default 1; see ``_queue_event``); browser ->
 kernel ``{"type": "ready"}`` (a new view: send it a full frame), the input events, each with
 ``"ack"``: the newest frame drawn, and ``{"type": "ack", "seq"}`` alone only for a frame that
@@ -49,6 +58,8 @@ import numpy as np
 import traitlets
 from matplotlib.backend_bases import KeyEvent, MouseButton, MouseEvent
 from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+from .vector_layer import Layer
 
 __all__ = ["FrameCanvas", "FigureWidget", "clean_event", "encode", "RGBA"]
 
@@ -165,6 +176,8 @@ class FrameCanvas(anywidget.AnyWidget):
         self._frame: np.ndarray | None = None  # the newest picture pushed
         self._shown: np.ndarray | None = None  # what the browser has (None: send a full frame)
         self._dirty = False
+        self._raster_dirty = False  # _frame differs from what the page was sent
+        self._layer = None  # what the page draws over the picture (kfanim.vector_layer.Layer)
         self._seq = 0  # frames sent
         self._acked = 0  # the newest frame a view has drawn
         self._sent_at = 0.0
@@ -183,13 +196,23 @@ class FrameCanvas(anywidget.AnyWidget):
         """True once a browser view has appeared (frames are only encoded for one)."""
         return self._view_count > 0
 
-    def push(self, pixels: np.ndarray) -> None:
-        """Show ``pixels`` (h, w, 3|4 uint8), now or as soon as the browser is ready for it."""
+    def push(self, pixels: np.ndarray | None, layer=None) -> None:
+        """Show ``pixels`` (h, w, 3|4 uint8), now or as soon as the browser is ready for it.
+
+        ``layer`` (a ``kfanim.vector_layer.Layer``) is drawn by the page over the picture; with
+        ``pixels=None`` the picture stays as it is and only the layer changes.
+        """
         # A copy (about 0.2 ms a megabyte): a frame sent later, when an acknowledgement arrives
         # (possibly on another thread), must not read a buffer that is being drawn into.
-        snapshot = np.array(pixels, copy=True)
+        snapshot = None if pixels is None else np.array(pixels, copy=True)
         with self._frame_lock:
-            self._frame = snapshot
+            if snapshot is not None:
+                self._frame = snapshot
+                self._raster_dirty = True
+            if layer is not None:
+                self._layer = layer
+            if self._frame is None:
+                return
             self._dirty = True
             if self._loop is None or self._loop.is_closed():
                 self._send_if_ready()
@@ -215,32 +238,43 @@ class FrameCanvas(anywidget.AnyWidget):
         pixels = np.asarray(self._frame)
         height, width = pixels.shape[:2]
         shown = self._shown
+        layer = self._layer
         # JPEG is lossy: a crop would leave the old picture's artefacts around it for good,
         # so scenes always get whole frames (a turning camera changes most pixels anyway).
         if shown is None or shown.shape != pixels.shape or self.mime == "image/jpeg":
             x0, y0, x1, y1 = 0, 0, width, height
             shown = self._shown = pixels.copy()
+        elif not self._raster_dirty:  # only the layer changed
+            x0 = y0 = x1 = y1 = 0
         else:
             changed = _changed(pixels, shown)
             rows = np.flatnonzero(changed.any(axis=1))
             if rows.size == 0:
-                self._dirty = False
-                return
-            cols = np.flatnonzero(changed[rows[0] : rows[-1] + 1].any(axis=0))
-            y0, y1, x0, x1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
-            shown[y0:y1, x0:x1] = pixels[y0:y1, x0:x1]
-        data = encode(shown[y0:y1, x0:x1], self.mime, self.quality)
+                x0 = y0 = x1 = y1 = 0
+            else:
+                cols = np.flatnonzero(changed[rows[0] : rows[-1] + 1].any(axis=0))
+                y0, y1, x0, x1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
+                shown[y0:y1, x0:x1] = pixels[y0:y1, x0:x1]
+        self._raster_dirty = False
+        if y1 == y0 and layer is None:
+            self._dirty = False
+            return
+        data = encode(shown[y0:y1, x0:x1], self.mime, self.quality) if y1 > y0 else b""
         self._seq += 1
         self._sent_at = time.monotonic()
         self._dirty = False
         self.frames_sent += 1
-        self.bytes_sent += len(data)
         # Ask for an acknowledgement of its own only when no more frames may be sent without.
         ack = self._seq - self._acked >= MAX_IN_FLIGHT
         message = {"type": "frame", "seq": self._seq, "x": int(x0), "y": int(y0), "ack": ack,
                    "rows": int(y1 - y0),
                    "width": int(width), "height": int(height), "mime": self.mime}  # fmt: skip
-        self.send(message, [data])
+        buffers = [data]
+        if layer is not None:
+            message["layer"] = layer.commands
+            buffers += layer.buffers()
+        self.bytes_sent += sum(len(b) for b in buffers)
+        self.send(message, buffers)
 
     def _new_view(self) -> None:
         """A view appeared: send it the newest picture (a full frame)."""
@@ -343,10 +377,15 @@ class FigureWidget(FrameCanvas, FigureCanvasAgg):
         width, height = (int(v) for v in figure.bbox.size)  # as Agg sizes its buffer
         FrameCanvas.__init__(self, width=width, height=height, mime=RGBA, **kwargs)
         FigureCanvasAgg.__init__(self, figure)
+        self._layer = Layer()  # every frame of a figure carries a layer (often empty)
+        self._next_layer = None  # (background, layer) recorded by a Blitter during a draw
+        self._background_shown = None  # the background array the page has as its picture
+        self._stale = None  # after show_layer: draws the moving artists into the Agg buffer
         self.on_event(self._to_matplotlib)
 
     # -- what matplotlib calls -------------------------------------------------------------
     def draw(self) -> None:
+        self._stale = None
         FigureCanvasAgg.draw(self)
         self._push_buffer()
 
@@ -357,12 +396,39 @@ class FigureWidget(FrameCanvas, FigureCanvasAgg):
         self.draw()
 
     def _push_buffer(self) -> None:
+        self._stale = None
         pixels = np.asarray(self.get_renderer().buffer_rgba())
         height, width = pixels.shape[:2]  # the buffer's size: bbox.size may be fractional
         if (width, height) != (self.width, self.height):
             self.width, self.height = width, height
-        if self.has_view:
-            self.push(pixels)
+        layered, self._next_layer = self._next_layer, None
+        if not self.has_view:
+            return
+        if layered is not None:  # a Blitter's full draw: its background, its artists as layer
+            self._background_shown = layered[0]
+            self.push(*layered)
+        else:
+            self._background_shown = None
+            self.push(pixels, Layer())
+
+    def show_layer(self, background: np.ndarray, layer: Layer, repaint: Callable[[], None]):
+        """Show ``background`` (the same array object while it stays the same) with ``layer``
+        drawn over it by the page. The Agg buffer is not drawn into; ``repaint()`` brings it up
+        to date, and ``buffer_rgba()`` calls it first."""
+        self._stale = repaint
+        if background is self._background_shown:
+            self.push(None, layer)
+        else:
+            self._background_shown = background
+            self.push(background, layer)
+
+    def buffer_rgba(self):
+        """The Agg buffer, with what the page shows (moving artists drawn only as a layer are
+        drawn into it first)."""
+        repaint, self._stale = self._stale, None
+        if repaint is not None:
+            repaint()
+        return FigureCanvasAgg.buffer_rgba(self)
 
     def _new_view(self) -> None:
         if self._frame is None:  # drawn before any view existed: hand over the Agg buffer

@@ -26,6 +26,8 @@ from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
+from . import vector_layer
+
 #: The notebooks' static figures: drawn in kfanim.figures and kfanim.figures_global, offered
 #: here too (``__getattr__``; tests/test_plot.py keeps this list complete).
 _FIGURES = (
@@ -226,6 +228,7 @@ class Blitter:
         self.figure = fig
         self.artists: list[Artist] = []
         self._background = None
+        self._background_pixels = None
         self.full_draws = 0
         self.blits = 0
         fig.canvas.mpl_connect("draw_event", self._on_draw)
@@ -244,8 +247,29 @@ class Blitter:
         if canvas.is_saving():
             return
         self._background = canvas.copy_from_bbox(self.figure.bbox)
+        self._background_pixels = None
+        layer = self._record()
+        if layer is not None:  # the page gets the background and draws the artists itself
+            canvas._next_layer = (self._background_array(), layer)
         self._draw_artists()
         self.full_draws += 1
+
+    def _background_array(self) -> np.ndarray:
+        """The cached background as one array object (the same until the next full draw)."""
+        if self._background_pixels is None:
+            self._background_pixels = np.asarray(self._background)
+        return self._background_pixels
+
+    def _record(self):
+        """The moving artists as a layer the page draws (``kfanim.vector_layer``), or None: no
+        page shows this canvas, it cannot draw layers, or an artist needs Agg."""
+        canvas = self.figure.canvas
+        if not (hasattr(canvas, "show_layer") and has_frontend(self.figure)):
+            return None
+        try:
+            return vector_layer.record(self.artists, canvas.get_renderer())
+        except vector_layer.Unsupported:
+            return None
 
     def _draw_artists(self) -> None:
         for artist in self.artists:
@@ -254,6 +278,11 @@ class Blitter:
             elif artist.get_visible():
                 self.figure.draw_artist(artist)
 
+    def _repaint(self) -> None:
+        """Draw the moving artists over the background into the Agg buffer."""
+        self.figure.canvas.restore_region(self._background)
+        self._draw_artists()
+
     def full_redraw(self) -> None:
         """Redraw everything (and cache a new background)."""
         self._background = None
@@ -261,15 +290,23 @@ class Blitter:
         # sends the picture only to a page that shows it
 
     def update(self) -> None:
-        """Show the current state of the moving artists with as little drawing as possible."""
+        """Show the current state of the moving artists with as little drawing as possible.
+
+        On a page that draws layers (``kfanim.canvas.FigureWidget``), the artists are sent as
+        drawing commands over the cached background, and Agg draws nothing; otherwise they are
+        drawn over the background with Agg and the changed pixels are sent.
+        """
         canvas = self.figure.canvas
         if self._background is None:
             self.full_redraw()  # the draw_event caches the background and draws the artists
             return
-        canvas.restore_region(self._background)
-        self._draw_artists()
-        if has_frontend(self.figure):
-            canvas.blit(self.figure.bbox)
+        layer = self._record()
+        if layer is not None:
+            canvas.show_layer(self._background_array(), layer, self._repaint)
+        else:
+            self._repaint()
+            if has_frontend(self.figure):
+                canvas.blit(self.figure.bbox)
         self.blits += 1
 
 

@@ -25,11 +25,17 @@ from kfanim import plot  # noqa: E402
 
 
 class Page:
-    """One browser view of a FrameCanvas: draws frames in order, acknowledges on demand."""
+    """One browser view of a FrameCanvas: draws frames in order, acknowledges on demand.
+
+    A frame with a layer (a figure's moving artists as drawing commands) is drawn as the page
+    does: its picture goes into the background, and the layer is drawn over a copy of it (here
+    with Agg, ``kfanim.vector_layer.replay``; the page uses its canvas 2D API)."""
 
     def __init__(self, widget: kc.FrameCanvas) -> None:
         self.widget = widget
         self.pixels: np.ndarray | None = None
+        self.background: np.ndarray | None = None
+        self.layers = 0  # frames drawn that carried a non-empty layer
         self.queue: list[tuple[dict, bytes]] = []
         self.done = 0
         self.drawn = 0
@@ -38,7 +44,7 @@ class Page:
 
     def _receive(self, message, buffers=None):
         if message["type"] == "frame":
-            self.queue.append((message, bytes(buffers[0])))
+            self.queue.append((message, [bytes(b) for b in buffers]))
         elif message["type"] == "done":
             self.done += 1
 
@@ -46,19 +52,42 @@ class Page:
         """Draw the first ``count`` frames waiting (all by default), then acknowledge."""
         count = len(self.queue) if count is None else count
         for message, data in self.queue[:count]:
-            picture = decode(message, data)
-            if self.pixels is None or self.pixels.shape[:2] != (
-                message["height"],
-                message["width"],
-            ):
-                self.pixels = np.zeros((message["height"], message["width"], 4), np.uint8)
-            y, x = message["y"], message["x"]
-            h, w = picture.shape[:2]
-            self.pixels[y : y + h, x : x + w, : picture.shape[2]] = picture
+            size = (message["height"], message["width"])
+            layered = "layer" in message
+            if self.pixels is None or self.pixels.shape[:2] != size:
+                self.pixels = np.zeros((*size, 4), np.uint8)
+            if layered and (self.background is None or self.background.shape[:2] != size):
+                self.background = np.zeros((*size, 4), np.uint8)
+            target = self.background if layered else self.pixels
+            if message["rows"]:
+                picture = decode(message, data[0])
+                y, x = message["y"], message["x"]
+                h, w = picture.shape[:2]
+                target[y : y + h, x : x + w, : picture.shape[2]] = picture
+            if layered:
+                self.pixels = self.draw_layer(message, data[1:])
             self.drawn = message["seq"]
         del self.queue[:count]
         if ack and count:
             self.widget._on_frame_message(self.widget, {"type": "ack", "seq": self.drawn}, [])
+
+    def draw_layer(self, message: dict, buffers: list[bytes]) -> np.ndarray:
+        from matplotlib.backends.backend_agg import RendererAgg
+
+        from kfanim import vector_layer
+
+        height, width = self.background.shape[:2]
+        renderer = RendererAgg(width, height, 72.0)
+        np.asarray(renderer.buffer_rgba())[...] = self.background
+        layer = vector_layer.Layer()
+        layer.commands = message["layer"]
+        floats, codes = buffers
+        if layer.commands:
+            self.layers += 1
+            xy = np.frombuffer(floats, np.float32).reshape(-1, 2)
+            layer.add_vertices(xy, np.frombuffer(codes, np.uint8))
+        vector_layer.replay(layer, renderer)
+        return np.array(renderer.buffer_rgba())
 
 
 def decode(message: dict, data: bytes) -> np.ndarray:

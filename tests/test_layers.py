@@ -36,7 +36,7 @@ CORE = (
     "_rotation_checks",
 )
 PUBLIC_CORE = tuple(name for name in CORE if not name.startswith("_"))
-VIEWS = ("plot", "figures", "figures_global", "scene", "canvas")
+VIEWS = ("plot", "figures", "figures_global", "scene", "canvas", "vector_layer")
 HEAVY = (
     "matplotlib",
     "pyvista",

@@ -279,6 +279,28 @@ def test_dragging_a_key_on_the_timeline_moves_it_in_time(studio):
     np.testing.assert_array_equal(studio.animation["throttle"].values, throttle.values)
 
 
+def test_a_timeline_key_dragged_below_the_figure_follows_the_pointers_time(studio):
+    """Past the figure's edge there are no axes (matplotlib gives no xdata), but the page has
+    captured the pointer: the key keeps following its time, held on its row."""
+    studio.figure.canvas.draw()
+    throttle = studio.animation["throttle"]
+    row = list(studio.animation.tracks).index("throttle")
+    t0 = float(throttle.times[2])
+    press(studio, studio.timeline_ax, t0, row)
+    canvas = studio.figure.canvas
+    for dt in (0.1, 0.2, 0.3):
+        px, _ = pixel(studio.timeline_ax, t0 + dt, row)
+        below = MouseEvent("motion_notify_event", canvas, px, -40.0)  # under the figure
+        assert below.inaxes is None and below.xdata is None
+        canvas.callbacks.process("motion_notify_event", below)
+        assert studio.animation["throttle"].times[2] == pytest.approx(round((t0 + dt) * 30) / 30)
+    canvas.callbacks.process(
+        "button_release_event", MouseEvent("button_release_event", canvas, px, -40.0, button=1)
+    )
+    assert studio._drag is None
+    np.testing.assert_array_equal(studio.animation["throttle"].values, throttle.values)
+
+
 # -- onion skin and path --------------------------------------------------------------------
 def test_ghosts_are_copies_of_the_mesh_at_the_chosen_times(studio):
     studio.ghost_every.value = 1.0

@@ -24,6 +24,85 @@ async function decode(message, buffer) {
   return createImageBitmap(new Blob([bytes], { type: message.mime }));
 }
 
+// A figure's moving artists, recorded by the kernel (kfanim/vector_layer.py): paths, marker
+// sets and text in pixels from the top left, drawn over the figure's background picture.
+const MOVETO = 1, LINETO = 2, CURVE3 = 3, CURVE4 = 4, CLOSEPOLY = 79;
+
+function floatsOf(buffer) { // a copy: a websocket buffer's offset need not be aligned
+  const bytes = new Uint8Array(ArrayBuffer.isView(buffer) ? buffer.buffer : buffer,
+    buffer.byteOffset || 0, buffer.byteLength);
+  return new Float32Array(bytes.slice().buffer);
+}
+
+function bytesOf(buffer) {
+  return new Uint8Array(ArrayBuffer.isView(buffer) ? buffer.buffer : buffer,
+    buffer.byteOffset || 0, buffer.byteLength);
+}
+
+function toPath(xy, codes, [start, count]) {
+  const path = new Path2D();
+  for (let i = start; i < start + count; i += 1) {
+    const code = codes[i];
+    if (code === MOVETO) path.moveTo(xy[2 * i], xy[2 * i + 1]);
+    else if (code === LINETO) path.lineTo(xy[2 * i], xy[2 * i + 1]);
+    else if (code === CURVE3) {
+      path.quadraticCurveTo(xy[2 * i], xy[2 * i + 1], xy[2 * i + 2], xy[2 * i + 3]);
+      i += 1;
+    } else if (code === CURVE4) {
+      path.bezierCurveTo(xy[2 * i], xy[2 * i + 1], xy[2 * i + 2], xy[2 * i + 3],
+        xy[2 * i + 4], xy[2 * i + 5]);
+      i += 2;
+    } else if (code === CLOSEPOLY) path.closePath();
+  }
+  return path;
+}
+
+function paint(context, path, command) {
+  if (command.fill) { context.fillStyle = command.fill; context.fill(path); }
+  if (command.stroke) {
+    context.strokeStyle = command.stroke;
+    context.lineWidth = command.lw;
+    context.lineCap = command.cap;
+    context.lineJoin = command.join;
+    if (command.dash) {
+      context.lineDashOffset = command.dash[0];
+      context.setLineDash(command.dash[1]);
+    }
+    context.stroke(path);
+  }
+}
+
+function drawLayer(context, layer) {
+  const { commands, xy, codes } = layer;
+  for (const command of commands) {
+    context.save();
+    if (command.clip) {
+      context.beginPath();
+      context.rect(...command.clip);
+      context.clip();
+    }
+    if (command.k === "path") {
+      paint(context, toPath(xy, codes, command.v), command);
+    } else if (command.k === "markers") {
+      const shape = toPath(xy, codes, command.v);
+      const all = new Path2D();
+      const [start, count] = command.at;
+      for (let i = start; i < start + count; i += 1) {
+        all.addPath(shape, new DOMMatrix([1, 0, 0, 1, xy[2 * i], xy[2 * i + 1]]));
+      }
+      paint(context, all, command);
+    } else if (command.k === "text") {
+      context.font = command.font;
+      context.fillStyle = command.fill;
+      context.textBaseline = "alphabetic";
+      context.translate(command.x, command.y);
+      if (command.angle) context.rotate((-command.angle * Math.PI) / 180);
+      context.fillText(command.s, 0, 0);
+    }
+    context.restore();
+  }
+}
+
 function render({ model, el }) {
   const canvas = document.createElement("canvas");
   const context = canvas.getContext("2d");
@@ -57,15 +136,20 @@ function render({ model, el }) {
   const MAX_EVENTS = 2;
   let drawn = 0; // the newest frame drawn
   let pendingMove = null;
+  let background = null; // a figure's picture without its moving artists (frames with a layer)
   canvas.dataset.frames = "0";
   const onMessage = (message, buffers) => {
     if (message.type === "frame") {
       const received = performance.now();
       let decodedAt = 0;
-      const decoded = decode(message, buffers[0]).then((picture) => {
-        decodedAt = performance.now();
-        return picture;
-      });
+      const layered = Array.isArray(message.layer);
+      const layer = layered ? { commands: message.layer, xy: floatsOf(buffers[1]),
+        codes: bytesOf(buffers[2]) } : null;
+      const decoded = message.rows > 0
+        ? decode(message, buffers[0]).then((picture) => {
+          decodedAt = performance.now();
+          return picture;
+        }) : Promise.resolve(null);
       chain = chain
         .then(async () => {
           const picture = await decoded;
@@ -76,11 +160,25 @@ function render({ model, el }) {
             canvas.style.width = `${message.width}px`;
             canvas.style.height = `${message.height}px`;
           }
+          let target = context;
+          if (layered) { // the picture is the background; the layer is drawn over it
+            if (background === null || background.width !== canvas.width
+                || background.height !== canvas.height) {
+              background = document.createElement("canvas");
+              background.width = canvas.width;
+              background.height = canvas.height;
+            }
+            target = background.getContext("2d");
+          }
           if (picture instanceof ImageData) {
-            context.putImageData(picture, message.x, message.y);
-          } else {
-            context.drawImage(picture, message.x, message.y);
+            target.putImageData(picture, message.x, message.y);
+          } else if (picture !== null) {
+            target.drawImage(picture, message.x, message.y);
             picture.close();
+          }
+          if (layered) {
+            context.drawImage(background, 0, 0);
+            drawLayer(context, layer);
           }
           canvas.dataset.frames = String(Number(canvas.dataset.frames) + 1);
           canvas.dataset.seq = String(message.seq);

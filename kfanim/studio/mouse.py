@@ -42,12 +42,12 @@ class MouseEditing:
     @in_scene_thread
     @guarded
     def _on_motion(self, event) -> None:
-        if self._drag is None or event.xdata is None or self.selected is None:
+        # Past the edge of the figure too (no axes, no xdata there): the page captured the
+        # pointer, and the key follows its pixels, held at the edge of its own axes.
+        if self._drag is None or self.selected is None or event.x is None or event.y is None:
             return
         where, component = self._drag
         axes = self.timeline.ax if where == "timeline" else self.graph.ax
-        if event.x is None or event.y is None:
-            return
         if event.inaxes is axes and event.xdata is not None:
             xdata, ydata = event.xdata, event.ydata
         else:  # past the edge the key stays at the edge (pointer captured, limits frozen)

@@ -527,13 +527,25 @@ def canvas_pixels(locator):
     return png_pixels(base64.b64decode(url[len(prefix) :]))
 
 
-def pixel_mismatch(shown, expected) -> float:
-    """Fraction of pixels where two RGBA arrays differ in any channel (1.0 if sizes differ)."""
+def pixel_mismatch(shown, expected, slack: int = 64) -> float:
+    """Fraction of pixels where two RGBA arrays disagree (1.0 if sizes differ).
+
+    A figure's moving artists are drawn by the page's canvas, the rest by Agg: the two
+    antialias a line's edge a little differently. So a pixel disagrees only where it lies
+    outside the range of ``expected``'s 3 x 3 neighbourhood by more than ``slack`` in some
+    channel: an edge drawn a fraction of a pixel away agrees, a stale piece of a curve (or a
+    curve missing) does not.
+    """
     import numpy as np
 
     if shown.shape != expected.shape:
         return 1.0
-    return float(np.mean(np.any(shown != expected, axis=-1)))
+    shown, expected = shown.astype(np.int16), expected.astype(np.int16)
+    padded = np.pad(expected, ((1, 1), (1, 1), (0, 0)), mode="edge")
+    height, width = expected.shape[:2]
+    around = [padded[dy : dy + height, dx : dx + width] for dy in range(3) for dx in range(3)]
+    low, high = np.min(around, axis=0) - slack, np.max(around, axis=0) + slack
+    return float(np.mean(np.any((shown < low) | (shown > high), axis=-1)))
 
 
 MARK = "kfanim-under-test"  # a CSS class the tests put on the explorer's view

@@ -64,19 +64,20 @@ print(_json.dumps({
 }))
 """
 
-# Kernel side: the pixels of the explorer's figure as Agg last rendered them (what the last
-# frame sent to the browser was made from), as a base64 PNG.
+# Kernel side: the pixels of the explorer's figure as Agg renders them (the canvas' buffer_rgba
+# draws the moving artists the page drew from a layer into it first), as a base64 PNG.
 PICTURE = """
 import base64 as _b64, io as _io, json as _json
 import numpy as _np
 from PIL import Image as _Image
-_rgba = _np.asarray(_kfanim_under_test.figure.canvas.get_renderer().buffer_rgba())
+_rgba = _np.asarray(_kfanim_under_test.figure.canvas.buffer_rgba())
 _png = _io.BytesIO()
 _Image.fromarray(_rgba).save(_png, format="png", compress_level=1)
 print(_json.dumps(_b64.b64encode(_png.getvalue()).decode("ascii")))
 """
-# Both sides hold the same Agg pixels (PNG is lossless, the page's devicePixelRatio is 1), so
-# they should be equal; a stale piece of one curve already covers more than this.
+# Both sides show the same figure (PNG is lossless, the page's devicePixelRatio is 1; the moving
+# artists antialiased by the page's canvas, see pixel_mismatch); a stale piece of one curve
+# already covers more than this.
 MAX_MISMATCH = 0.001
 DRAG_LEGS = 6  # a fast drag: up and down DRAG_LEGS times, DRAG_STEPS mouse moves each, no waits
 DRAG_STEPS = 25

@@ -209,22 +209,23 @@ def test_studio_timeline_and_graph_editor_keys_follow_the_mouse(voila, page, sho
     # 2. drag it down out of the timeline, on past the bottom of the figure, and release
     # there: held on its row, it follows the pointer's time (as every drag past an edge
     # does: the pointer is captured); the release ends the drag
+    # (to the left: to the right it would end next to key 5, and the graph's dots would merge)
     start = page_point(figure, row[3])
     box = figure.bounding_box()
-    aside = (start[0] + 0.25 * per_second, start[1])
-    below = (aside[0] + 20, box["y"] + box["height"] + 40)
+    aside = (start[0] - 0.25 * per_second, start[1])
+    below = (aside[0] - 20, box["y"] + box["height"] + 40)
     drag(page, start, [aside, below], release=False)
     settle(page, figure)
     shots.take(page, "timeline-key-dragged-out-of-the-figure")
     page.mouse.up()
     settle(page, figure)
-    expected = moved + 0.25 + 20 / per_second  # the pointer's time when released
+    expected = moved - 0.25 - 20 / per_second  # the pointer's time when released
     near = 2.0 / FPS + 1.0 / per_second
     wait_for(page, lambda: abs(key_time(studio) - expected) <= near)
     left_at = key_time(studio)
     assert abs(left_at - expected) <= near, (moved, left_at)
-    page.mouse.move(start[0] - 60, start[1])  # no button: the drag has ended
-    page.mouse.move(start[0] - 80, start[1], steps=5)
+    page.mouse.move(start[0] + 60, start[1])  # no button: the drag has ended
+    page.mouse.move(start[0] + 80, start[1], steps=5)
     page.wait_for_timeout(800)
     assert key_time(studio) == left_at
     assert message(studio) == ""
