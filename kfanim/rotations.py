@@ -275,7 +275,12 @@ def euler_angles(angles: ArrayLike, order: str = "yxz") -> np.ndarray:
     For ``order="yxz"`` (yaw, pitch, roll, the lesson's derivation) and
     ``angles = (alpha, beta, gamma)``: ``R = R_y(alpha) R_x(beta) R_z(gamma)``. Each later turn
     is about an axis already moved by the earlier ones, which multiplies on the right.
-    The aeronautics standard ``R_x(alpha) R_y(beta) R_z(gamma)`` is ``order="xyz"``.
+
+    The aircraft convention (yaw psi about z, pitch theta about y', roll phi about x'') is
+    ``euler_angles((psi, theta, phi), "zyx")`` = ``R_z(psi) R_y(theta) R_x(phi)``, body to
+    world. The ``R_x R_y R_z`` often quoted for it is world to body written with passive
+    matrices (each the transpose of ``rot_x`` ...): the transpose of this one, not
+    ``order="xyz"``.
     """
     check_order(order)
     angles = _as_vectors("angles", angles, 3)

@@ -73,7 +73,12 @@ def _css(rgba) -> str:
 
 def _should_snap(codes: np.ndarray, xy: np.ndarray) -> bool:
     """Agg's automatic snapping: only short paths of horizontal and vertical lines."""
-    if len(codes) > SNAP_MAX_VERTICES or np.any((codes == CURVE3) | (codes == CURVE4)):
+    if len(codes) > SNAP_MAX_VERTICES or len(codes) < 2:
+        return False
+    first = xy[1] - xy[0]  # a sampled curve is seldom rectilinear from its first step
+    if codes[1] == LINETO and abs(first[0]) >= 1e-4 and abs(first[1]) >= 1e-4:
+        return False
+    if np.any((codes == CURVE3) | (codes == CURVE4)):
         return False
     steps = np.diff(xy, axis=0)[codes[1:] == LINETO]
     if steps.size == 0:
