@@ -70,6 +70,7 @@ __all__ = [
     "compose_rigid",
     "euler_angles",
     "euler_angles_from_matrix",
+    "euler_filter",
     "fixed_angles",
     "fixed_angles_from_matrix",
     "gimbal_lock_measure",
@@ -285,6 +286,45 @@ def euler_angles(angles: ArrayLike, order: str = "yxz") -> np.ndarray:
     check_order(order)
     angles = _as_vectors("angles", angles, 3)
     return _sequence_matrices(angles, order)
+
+
+def _equivalent_angles(angles: np.ndarray, order: str) -> np.ndarray:
+    """The other angle triple of the same rotation (both for fixed and Euler angles): for a
+    Tait-Bryan order ``(a + pi, pi - b, c + pi)``, for a proper Euler order
+    ``(a + pi, -b, c + pi)``."""
+    other = np.array(angles, dtype=float, copy=True)
+    other[..., 0] += np.pi
+    other[..., 2] += np.pi
+    other[..., 1] = (np.pi - other[..., 1]) if order in TAIT_BRYAN_ORDERS else -other[..., 1]
+    return other
+
+
+@_finite_result
+def euler_filter(angles: ArrayLike, order: str = "yxz") -> np.ndarray:
+    """Angle keys ``(n, 3)`` (radians) made continuous, each key the same rotation as before.
+
+    Angles read from matrices (an import, ``euler_angles_from_matrix``) jump between keys that
+    are close as rotations: by 360 degrees when one wraps past 180, or to the other triple of
+    the same rotation (the flip: ``(a + 180, 180 - b, c + 180)`` degrees for a Tait-Bryan
+    order, ``(a + 180, -b, c + 180)`` for a proper Euler one), and interpolating them makes the
+    object spin. Key by key, this picks the triple nearest (Euclidean) to the key before among
+    both triples, each angle moved by whole turns next to the previous key's, as the Euler
+    filters of Maya and Blender do for rotation curves. The first key is kept. For fixed and
+    Euler angles alike (``order`` only tells which flip applies).
+    """
+    check_order(order)
+    keys = _as_vectors("angles", angles, 3)
+    if keys.ndim != 2:
+        raise ValueError(f"angles must have shape (n, 3), one triple per key; got {keys.shape}")
+    out = keys.copy()
+    turn = 2.0 * np.pi
+    for i in range(1, len(out)):
+        before = out[i - 1]
+        candidates = np.stack([keys[i], _equivalent_angles(keys[i], order)])
+        candidates += turn * np.round((before - candidates) / turn)
+        distance = np.sum((candidates - before) ** 2, axis=-1)
+        out[i] = candidates[int(np.argmin(distance))]
+    return out
 
 
 # --------------------------------------------------------------------------------------------

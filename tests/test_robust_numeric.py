@@ -250,6 +250,7 @@ def test_fuzz_angles(angles, theta, order, kind):
         call("rotations.angles", function, theta)
     call("rotations.angles", kf.fixed_angles, angles, order)
     call("rotations.angles", kf.euler_angles, angles, order)
+    call("rotations.angles", kf.euler_filter, angles, order)
     call("rotations.angles", kf.angle_rate_jacobian, angles, order, kind)
     call("rotations.angles", kf.gimbal_lock_measure, angles, order, kind)
     call("rotations.angles", kf.rotation_axes, angles, order, kind)
