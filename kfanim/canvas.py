@@ -385,7 +385,6 @@ class FigureWidget(FrameCanvas, FigureCanvasAgg):
 
     # -- what matplotlib calls -------------------------------------------------------------
     def draw(self) -> None:
-        self._stale = None
         FigureCanvasAgg.draw(self)
         self._push_buffer()
 

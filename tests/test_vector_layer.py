@@ -19,6 +19,7 @@ from hypothesis import strategies as st
 pytest.importorskip("anywidget")
 
 import matplotlib.pyplot as plt  # noqa: E402
+from browser.conftest import pixel_mismatch  # noqa: E402
 from matplotlib.patches import Polygon, Rectangle  # noqa: E402
 from test_canvas import Page  # noqa: E402
 
@@ -44,15 +45,10 @@ def agg_and_replay(figure, artists):
     return direct, np.array(renderer.buffer_rgba()), layer
 
 
-def differing(a: np.ndarray, b: np.ndarray, slack: int = 24) -> float:
-    """Fraction of pixels of ``a`` outside the range of ``b``'s 3 x 3 neighbourhood by more than
-    ``slack``: a round marker stamped half a pixel away agrees, a lost or stale piece does not."""
-    a, b = a.astype(np.int16), b.astype(np.int16)
-    padded = np.pad(b, ((1, 1), (1, 1), (0, 0)), mode="edge")
-    h, w = b.shape[:2]
-    around = [padded[dy : dy + h, dx : dx + w] for dy in range(3) for dx in range(3)]
-    low, high = np.min(around, axis=0) - slack, np.max(around, axis=0) + slack
-    return float(np.mean(np.any((a < low) | (a > high), axis=-1)))
+def differing(a: np.ndarray, b: np.ndarray) -> float:
+    """Fraction of pixels that disagree, allowing a round marker stamped half a pixel away
+    (``pixel_mismatch`` of the browser tests, with a tighter slack: both sides are Agg here)."""
+    return pixel_mismatch(a, b, slack=24)
 
 
 def test_the_artists_explorers_move_are_recorded_exactly():

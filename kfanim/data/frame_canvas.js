@@ -12,9 +12,13 @@ const RGBA = "application/x-rgba+zlib"; // raw RGBA rows, zlib-compressed (kfani
 
 // A frame's picture: ImageData for RGBA, an ImageBitmap for PNG and JPEG; both are decoded
 // off the main thread.
-async function decode(message, buffer) {
-  const bytes = new Uint8Array(ArrayBuffer.isView(buffer) ? buffer.buffer : buffer,
+function bytesOf(buffer) { // a view of a message buffer (an ArrayBuffer or a DataView)
+  return new Uint8Array(ArrayBuffer.isView(buffer) ? buffer.buffer : buffer,
     buffer.byteOffset || 0, buffer.byteLength);
+}
+
+async function decode(message, buffer) {
+  const bytes = bytesOf(buffer);
   if (message.mime === RGBA) {
     const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream("deflate"));
     const pixels = new Uint8ClampedArray(await new Response(stream).arrayBuffer());
@@ -29,14 +33,7 @@ async function decode(message, buffer) {
 const MOVETO = 1, LINETO = 2, CURVE3 = 3, CURVE4 = 4, CLOSEPOLY = 79;
 
 function floatsOf(buffer) { // a copy: a websocket buffer's offset need not be aligned
-  const bytes = new Uint8Array(ArrayBuffer.isView(buffer) ? buffer.buffer : buffer,
-    buffer.byteOffset || 0, buffer.byteLength);
-  return new Float32Array(bytes.slice().buffer);
-}
-
-function bytesOf(buffer) {
-  return new Uint8Array(ArrayBuffer.isView(buffer) ? buffer.buffer : buffer,
-    buffer.byteOffset || 0, buffer.byteLength);
+  return new Float32Array(bytesOf(buffer).slice().buffer);
 }
 
 function toPath(xy, codes, [start, count]) {
