@@ -1,7 +1,8 @@
 """3D scenes for the orientation lessons and the studio (view layer: pyvista, imports the core).
 
 One ``Viewer`` wraps one off-screen ``pyvista.Plotter``. Meshes are added once; a pose change
-writes new points into the same ``PolyData`` (``Viewer.set_points``) and ``Viewer.render()``
+writes new points into the same ``PolyData`` (``Viewer.set_points``) or, for a mesh moved as a
+whole by a matrix, gives the pose to its actor (``Viewer.set_pose``), and ``Viewer.render()``
 shows it - never a new plotter per slider move.
 
 How the picture reaches the notebook is decided in ONE place, ``backend()``:
@@ -37,7 +38,7 @@ import pyvista as pv
 from numpy.typing import ArrayLike
 
 from . import rotations
-from ._validate import check_choice
+from ._validate import check_choice, check_finite
 from .mesh import Mesh, default_mesh
 
 __all__ = [
@@ -247,6 +248,13 @@ def _perpendicular_frame(direction: np.ndarray) -> tuple[np.ndarray, np.ndarray]
 DEGREES_PER_PIXEL = 0.5  # dragging turns the camera by this much per pixel of pointer motion
 
 
+def _carries_normals(matrix: np.ndarray) -> bool:
+    """True if the renderer can turn normals with ``matrix`` (its smallest singular value at
+    least 1e-6 of its largest: the inverse transpose is then well defined)."""
+    singular = np.linalg.svd(matrix, compute_uv=False)
+    return bool(singular[0] > 0.0 and singular[-1] >= 1e-6 * singular[0])
+
+
 class Viewer:
     """One off-screen pyvista plotter and the widget that shows it.
 
@@ -294,6 +302,9 @@ class Viewer:
         self.renders = 0
         self._actors: dict[int, object] = {}
         self._surfaces: dict[int, SmoothSurface] = {}  # smooth meshes, by id of their PolyData
+        self._rest: dict[int, np.ndarray] = {}  # points as added, of the meshes set_pose moves
+        self._copies: dict[int, pv.PolyData] = {}  # what the actor draws, if not the mesh itself
+        self._posed: set[int] = set()  # meshes whose actor carries their pose (a user matrix)
         self._image = None  # the FrameCanvas of the image backend
         self._trame_widget = None
         self._pixels = None
@@ -327,26 +338,39 @@ class Viewer:
         else:
             self.plotter.subplot(*divmod(int(index), self.shape[1]))
 
-    def add_mesh(self, mesh: Mesh | pv.PolyData, smooth: bool = True, **style) -> pv.PolyData:
+    def add_mesh(
+        self, mesh: Mesh | pv.PolyData, smooth: bool = True, posable: bool | None = None, **style
+    ) -> pv.PolyData:
         """Add a mesh (a ``Mesh`` is copied into a new ``PolyData``); returns the PolyData.
 
         Move it with ``set_points(poly, points)``: the points change in place and, with
         ``smooth=True``, so do the drawn points and normals (``SmoothSurface``; a mesh with no
-        faces yet gets VTK's normals filter, run on the next render).
+        faces yet gets VTK's normals filter, run on the next render). A mesh moved as a whole
+        (rotated, scaled, translated) is moved faster with ``set_pose``: a smooth surface always
+        can be; a flat one (``smooth=False``) when ``posable`` (the default for a ``Mesh``): its
+        actor then draws a copy, and the returned PolyData is only the moved points.
         """
-        poly = polydata(mesh) if isinstance(mesh, Mesh) else mesh
+        made_here = isinstance(mesh, Mesh)
+        poly = polydata(mesh) if made_here else mesh
         style.setdefault("color", COLORS["mesh"])
+        key = id(poly)
         if smooth and SmoothSurface.usable(poly):
             surface = SmoothSurface(poly)
-            self._surfaces[id(poly)] = surface
+            self._surfaces[key] = surface
+            self._rest[key] = np.array(poly.points)
             actor = self.plotter.add_mesh(surface.shown, **style)
             actor.prop.interpolation = "phong"
         elif smooth:  # no faces yet, or lines: VTK's filter, run on every render after a change
             actor = self.plotter.add_mesh(_smooth_normals(poly), **style)
             actor.prop.interpolation = "phong"
+        elif made_here if posable is None else posable:
+            drawn = poly.copy(deep=True)
+            self._copies[key] = drawn
+            self._rest[key] = np.array(poly.points)
+            actor = self.plotter.add_mesh(drawn, smooth_shading=False, **style)
         else:
             actor = self.plotter.add_mesh(poly, smooth_shading=False, **style)
-        self._actors[id(poly)] = actor
+        self._actors[key] = actor
         return poly
 
     def set_visible(self, poly: pv.PolyData, visible: bool) -> None:
@@ -357,9 +381,62 @@ class Viewer:
         """Write new point coordinates into ``poly`` in place (same object, same buffer); a
         smooth mesh's drawn points and normals follow."""
         poly.points[:] = points
-        surface = self._surfaces.get(id(poly))
+        self._draw_points(id(poly), poly.points)
+
+    def _draw_points(self, key: int, points: np.ndarray) -> None:
+        """The actor of mesh ``key`` draws ``points`` as they are (no pose of its own)."""
+        if key in self._posed:
+            self._posed.discard(key)
+            self._actors[key].user_matrix = np.eye(4)
+        surface = self._surfaces.get(key)
         if surface is not None:
-            surface.update(poly.points)
+            surface.update(points)
+        elif key in self._copies:
+            self._copies[key].points[:] = points
+
+    def set_pose(
+        self, poly: pv.PolyData, matrix: ArrayLike | None = None, translation: ArrayLike = None
+    ) -> None:
+        """Move ``poly`` to ``matrix @ x + translation`` of the points it was added with.
+
+        ``poly.points`` become the moved points, as with ``set_points``; the renderer gets the
+        pose as the actor's user matrix, and the drawn points and normals stay as they were
+        added. New points make VTK build the mesh's vertex buffers again (about 0.5-1 ms a
+        mesh and render in software, plus the normals); a new matrix costs nothing of the
+        kind. A matrix that (nearly) squashes space flat cannot carry the normals (they are
+        turned by its inverse transpose): the drawn points move instead, with normals
+        recomputed, as ``set_points`` does. A mesh ``set_pose`` cannot move (a flat mesh the
+        caller added without ``posable``) is moved with ``set_points``. A matrix or translation
+        of the wrong shape, or not finite, is refused (ValueError) and nothing moves.
+        """
+        key = id(poly)
+        m = np.eye(3) if matrix is None else np.asarray(matrix, dtype=float)
+        t = np.zeros(3) if translation is None else np.asarray(translation, dtype=float)
+        if m.shape != (3, 3) or t.shape != (3,):
+            raise ValueError(
+                f"set_pose needs a 3x3 matrix and a 3-vector; got shapes {m.shape} and {t.shape}"
+            )
+        check_finite("matrix", m)
+        check_finite("translation", t)
+        rest = self._rest.get(key)
+        if rest is None or rest.shape[0] != poly.n_points:
+            self.set_points(poly, self._moved(np.asarray(poly.points), m, t))
+            return
+        moved = self._moved(rest, m, t)
+        poly.points[:] = moved
+        if not _carries_normals(m):
+            self._draw_points(key, poly.points)
+            return
+        if key not in self._posed:  # back from drawn points: draw the mesh as added again
+            self._draw_points(key, rest)
+            self._posed.add(key)
+        pose = np.eye(4)
+        pose[:3, :3], pose[:3, 3] = m, t
+        self._actors[key].user_matrix = pose
+
+    @staticmethod
+    def _moved(points: np.ndarray, matrix: np.ndarray, translation: np.ndarray) -> np.ndarray:
+        return points @ matrix.T + translation
 
     def add_axes_actor(self, length: float = 1.0, **options) -> WorldAxes:
         """Draw the fixed world axes in the current sub-view (see ``WorldAxes``)."""
@@ -395,10 +472,10 @@ class Viewer:
         return self.add_mesh(line, smooth=False, color=color, line_width=width)
 
     def add_marker(self, point: ArrayLike, radius: float = 0.03, color: str = COLORS["path"]):
-        """A small sphere; move it with ``set_points(marker, marker_template + new_centre)``."""
+        """A small sphere; move it with ``set_pose(marker, None, new_centre - point)``."""
         sphere = pv.Sphere(radius=radius, center=tuple(np.asarray(point, dtype=float)),
                            theta_resolution=12, phi_resolution=12)  # fmt: skip
-        return self.add_mesh(sphere, smooth=False, color=color)
+        return self.add_mesh(sphere, smooth=False, posable=True, color=color)
 
     def look_at(
         self,
@@ -664,10 +741,11 @@ class ObjectAxes:
         cells = self.body.n_cells // 3
         colors = np.array([_rgb(COLORS[name]) for name in names])
         self.body.cell_data["colors"] = np.repeat(colors, cells, axis=0)
+        self.body.points[:] = self._arrows(np.eye(3), np.zeros(3))  # as added: along x, y, z
         viewer.add_mesh(
-            self.body, smooth=False, color=None, scalars="colors", rgb=True, opacity=opacity
+            self.body, smooth=False, posable=True, color=None, scalars="colors", rgb=True,
+            opacity=opacity,
         )  # fmt: skip
-        self.update(np.eye(3))
 
     def arrow_points(self, k: int) -> np.ndarray:
         """The points of arrow ``k`` (column ``k``), a view into the mesh."""
@@ -675,9 +753,20 @@ class ObjectAxes:
         return self.body.points[k * count : (k + 1) * count]
 
     def update(self, matrix: ArrayLike, origin: ArrayLike = (0.0, 0.0, 0.0)) -> None:
-        """Point arrow k along column k of ``matrix``, starting at ``origin``."""
+        """Point arrow k along column k of ``matrix``, starting at ``origin``.
+
+        A rotation (orthonormal columns) turns the arrows as added, as a pose of the actor
+        (``Viewer.set_pose``); any other matrix gets new points, so that each arrow keeps its
+        thickness however long its column is.
+        """
         matrix = np.asarray(matrix, dtype=float)
         origin = np.asarray(origin, dtype=float)
+        if np.allclose(matrix.T @ matrix, np.eye(3), rtol=0.0, atol=1e-9):
+            self.viewer.set_pose(self.body, matrix, origin)
+        else:
+            self.viewer.set_points(self.body, self._arrows(matrix, origin))
+
+    def _arrows(self, matrix: np.ndarray, origin: np.ndarray) -> np.ndarray:
         along, across, up = (self.template[:, i : i + 1] * self.length for i in range(3))
         points = []
         for k in range(3):
@@ -686,7 +775,7 @@ class ObjectAxes:
             direction = column / size if size > 1e-12 else np.eye(3)[k]
             side, other = _perpendicular_frame(direction)
             points.append(origin + along * size * direction + across * side + up * other)
-        self.body.points[:] = np.concatenate(points)
+        return np.concatenate(points)
 
     def set_visible(self, visible: bool) -> None:
         self.viewer.set_visible(self.body, visible)
@@ -760,6 +849,7 @@ class GimbalRig:
         show_axes: bool = True,
     ) -> None:
         rotations.euler_angles(np.zeros(3), order)  # validates the order (ValueError if bad)
+        self.viewer = viewer
         self.order = order
         axes = [_AXIS_NAMES.index(c) for c in order]
         self.rings, self.templates = [], []
@@ -770,7 +860,7 @@ class GimbalRig:
                 plane_axis = next(a for a in range(3) if a not in (axes[1], axes[2]))
             template = _ring_template(radius, axes[i], plane_axis, tube, show_axes)
             ring = template.copy()
-            viewer.add_mesh(ring, smooth=False, color=color, specular=0.3)
+            viewer.add_mesh(ring, smooth=False, posable=True, color=color, specular=0.3)
             self.rings.append(ring)
             self.templates.append(np.array(template.points))
         self.matrices = np.repeat(np.eye(3)[None], 3, axis=0)
@@ -786,8 +876,8 @@ class GimbalRig:
         """Turn the rings to the Euler ``angles`` (radians), in place."""
         self.matrices = self.ring_matrices(angles)
         center = np.asarray(center, dtype=float)
-        for ring, template, matrix in zip(self.rings, self.templates, self.matrices, strict=True):
-            ring.points[:] = template @ matrix.T + center
+        for ring, matrix in zip(self.rings, self.matrices, strict=True):
+            self.viewer.set_pose(ring, matrix, center)
 
 
 # -- a row of still pictures ------------------------------------------------------------------

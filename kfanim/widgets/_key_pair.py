@@ -138,9 +138,6 @@ class KeyPathsExplorer(KeyPairExplorer):
         self.paths, self.markers = {}, {}
         for index, (label, method) in enumerate(self.METHODS):
             self._add_panel(index, label, method)
-        first = self.METHODS[0][1]
-        self._marker_template = np.array(self.markers[first].points) - self.nose
-        self._small_template = np.array(self.markers[f"{first}:start"].points) - self.nose
         self.viewer.look_at(position=(1.5, 1.0, 1.8))
         self.viewer.link_views()
 
@@ -178,12 +175,12 @@ class KeyPathsExplorer(KeyPairExplorer):
             self.viewer.set_points(self.paths[method], path)
             for key, point in (("start", path[0]), ("end", path[-1])):
                 marker = self.markers[f"{method}:{key}"]
-                self.viewer.set_points(marker, self._small_template + point)
+                self.viewer.set_pose(marker, None, point - self.nose)
 
     def _update_poses(self) -> float:
         u = float(self.controls["u"].value)
         for _, method in self.METHODS:
             matrix = self.path(method, u)
             self._place(method, matrix)
-            self.viewer.set_points(self.markers[method], self._marker_template + matrix @ self.nose)
+            self.viewer.set_pose(self.markers[method], None, matrix @ self.nose - self.nose)
         return u

@@ -68,7 +68,6 @@ class SceneExplorer(Explorer):
         self.meshes: dict[str, object] = {}
         self.updates = 0
         self._holding = False
-        self._buffer = np.empty_like(self.mesh.vertices)
 
     # -- controls ------------------------------------------------------------------------
     def _watch(self, *names: str) -> None:
@@ -108,9 +107,9 @@ class SceneExplorer(Explorer):
         return poly
 
     def _place(self, name: str, matrix: ArrayLike, translation: ArrayLike | None = None) -> None:
-        """Move mesh ``name`` to ``matrix @ x + translation`` (in place)."""
-        self.mesh.transformed(matrix, translation, out=self._buffer)
-        self.viewer.set_points(self.meshes[name], self._buffer)
+        """Move mesh ``name`` to ``matrix @ x + translation`` (its points change in place; the
+        renderer gets the pose, see ``kfanim.scene.Viewer.set_pose``)."""
+        self.viewer.set_pose(self.meshes[name], matrix, translation)
 
     @in_scene_thread
     @guarded
