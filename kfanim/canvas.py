@@ -39,7 +39,9 @@ Protocol (custom messages): kernel -> browser ``{"type": "frame", "seq", "x", "y
 for each input event taken (``count`` of them, default 1; see ``_queue_event``); browser ->
 kernel ``{"type": "ready"}`` (a new view: send it a full frame), the input events, each with
 ``"ack"``: the newest frame drawn, and ``{"type": "ack", "seq"}`` alone only for a frame that
-asked for it (``"ack": true``: the kernel waits for it).
+asked for it (``"ack": true``: from ``ACK_AT`` frames on their way, half the window, so the
+answer is back before the window is full; while input events come, which carry the
+acknowledgements, only when the window is full).
 """
 
 from __future__ import annotations
@@ -64,6 +66,8 @@ from .vector_layer import Layer
 __all__ = ["FrameCanvas", "FigureWidget", "clean_event", "encode", "RGBA"]
 
 MAX_IN_FLIGHT = 4  # frames sent and not yet drawn by the browser
+ACK_AT = MAX_IN_FLIGHT // 2  # frames on their way from which a frame asks to be acknowledged
+INPUT_ACKS_S = 0.25  # seconds after an input event during which input events carry the acks
 ACK_TIMEOUT = 2.0  # seconds: a view that stopped acknowledging (tab closed) no longer blocks
 RGBA = "application/x-rgba+zlib"  # raw RGBA rows, zlib-compressed
 MIMES = (RGBA, "image/png", "image/jpeg")
@@ -185,6 +189,7 @@ class FrameCanvas(anywidget.AnyWidget):
         self._seq = 0  # frames sent
         self._acked = 0  # the newest frame a view has drawn
         self._sent_at = 0.0
+        self._input_at = -INPUT_ACKS_S  # when the last input event (with its ack) came
         self._view_count = 0
         self._event_callbacks: list[Callable[[dict], None]] = []
         self._events: list[dict] = []  # input events waiting for the event loop
@@ -268,8 +273,12 @@ class FrameCanvas(anywidget.AnyWidget):
         self._sent_at = time.monotonic()
         self._dirty = False
         self.frames_sent += 1
-        # Ask for an acknowledgement of its own only when no more frames may be sent without.
-        ack = self._seq - self._acked >= MAX_IN_FLIGHT
+        # While the page sends input events, they carry the acknowledgements: a frame asks for
+        # one of its own only when no more may be sent without. Frames that nothing on this
+        # canvas drives (a slider's, another canvas') ask once half the window is used: the
+        # answer travels back while the other half is sent, so the stream does not stall.
+        driven = time.monotonic() - self._input_at < INPUT_ACKS_S
+        ack = self._seq - self._acked >= (MAX_IN_FLIGHT if driven else ACK_AT)
         message = {"type": "frame", "seq": self._seq, "x": int(x0), "y": int(y0), "ack": ack,
                    "rows": int(y1 - y0),
                    "width": int(width), "height": int(height), "mime": self.mime}  # fmt: skip
@@ -310,6 +319,7 @@ class FrameCanvas(anywidget.AnyWidget):
         elif kind == "ack":
             self._acknowledge(content.get("seq"))
         elif kind in INPUT_TYPES:
+            self._input_at = time.monotonic()
             self._acknowledge(content.get("ack"))
             event = None
             try:

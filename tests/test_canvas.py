@@ -172,6 +172,51 @@ def test_a_new_view_gets_a_full_frame_and_a_silent_view_stops_blocking(monkeypat
     assert second.queue[0][0]["rows"] == 40
 
 
+def _answer_asked(page, widget) -> None:
+    """What frame_canvas.js does: draw every frame, acknowledge only the ones that ask."""
+    while page.queue:
+        message, _ = page.queue[0]
+        page.draw(1, ack=False)
+        if message["ack"]:
+            widget._on_frame_message(widget, {"type": "ack", "seq": message["seq"]}, [])
+
+
+def test_a_stream_nothing_drives_asks_at_half_the_window_and_never_stalls():
+    # A slider's frames (no input events on this canvas). The page draws each frame at once;
+    # its answer reaches the kernel two frames later (a round trip through a busy page and
+    # kernel). Asking only when the window is full, frames would then wait and be replaced.
+    widget = kc.FrameCanvas(60, 40)
+    page = Page(widget)
+    travelling: list[list[int]] = [[], []]  # answers on their way, arriving 2 pushes later
+    asked = []
+    for seed in range(1, 40):
+        widget.push(picture(seed))
+        for seq in travelling.pop(0):
+            widget._on_frame_message(widget, {"type": "ack", "seq": seq}, [])
+        asked += [m["ack"] for m, _ in page.queue]
+        travelling.append([m["seq"] for m, _ in page.queue if m["ack"]])
+        page.draw(ack=False)
+    assert widget.frames_sent == 39  # every picture was sent
+    assert any(asked) and kc.ACK_AT == kc.MAX_IN_FLIGHT // 2
+
+
+def test_while_input_events_carry_acks_only_a_full_window_asks(monkeypatch):
+    widget = kc.FrameCanvas(60, 40)
+    page = Page(widget)
+    clock = [100.0]
+    monkeypatch.setattr(kc.time, "monotonic", lambda: clock[0])
+    widget._on_frame_message(widget, {"type": "move", "x": 1, "y": 1, "ack": 0}, [])
+    for seed in range(1, kc.MAX_IN_FLIGHT + 1):
+        widget.push(picture(seed))
+    asks = [m["ack"] for m, _ in page.queue]
+    assert asks == [False] * (kc.MAX_IN_FLIGHT - 1) + [True]
+    _answer_asked(page, widget)
+    clock[0] += kc.INPUT_ACKS_S + 0.01  # the pointer stopped: frames ask at half the window
+    for seed in range(10, 10 + kc.MAX_IN_FLIGHT):
+        widget.push(picture(seed))
+    assert [m["ack"] for m, _ in page.queue][kc.ACK_AT - 1] is True
+
+
 @pytest.mark.parametrize("seq", [None, "3", True, 10**9, -5, 2.5])
 def test_odd_acknowledgements_are_ignored_or_clamped(seq):
     widget = kc.FrameCanvas(60, 40)
