@@ -43,6 +43,7 @@ VIEWS = (
     "figures_global",
     "figures_orientation",
     "scene",
+    "surface",
     "canvas",
     "vector_layer",
     "gltf",

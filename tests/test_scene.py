@@ -15,7 +15,7 @@ from PIL import Image
 from scipy.spatial.transform import Rotation
 
 import kfanim as kf
-from kfanim import scene
+from kfanim import scene, surface
 
 SIZE = (160, 120)
 
@@ -131,7 +131,7 @@ def _filter_output(poly):
     """VTK's normals filter run on ``poly`` as it is now: (points, normals), sorted by point."""
     import pyvista as pv
 
-    normals = scene._smooth_normals(poly)
+    normals = surface._smooth_normals(poly)
     normals.Update()
     out = pv.wrap(normals.GetOutput())
     rows = np.c_[out.points, out.point_data["Normals"]]
@@ -195,7 +195,7 @@ def test_a_smooth_mesh_looks_as_it_did_with_vtks_filter_in_the_pipeline(mesh):
             poly = v.add_mesh(mesh)
         else:  # the old way: the filter in the pipeline, run on each render after a change
             poly = scene.polydata(mesh)
-            actor = v.plotter.add_mesh(scene._smooth_normals(poly), color=scene.COLORS["mesh"])
+            actor = v.plotter.add_mesh(surface._smooth_normals(poly), color=scene.COLORS["mesh"])
             actor.prop.interpolation = "phong"
             v._actors[id(poly)] = actor
         v.look_at()
