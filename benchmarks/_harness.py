@@ -9,6 +9,7 @@ runs every module and prints one table.
 from __future__ import annotations
 
 import gc
+import math
 import statistics
 import time
 from collections.abc import Callable
@@ -42,6 +43,22 @@ class Latency:
     @property
     def met(self) -> bool:
         return self.median_ms <= self.target_ms
+
+
+def percentile(values, fraction: float) -> float:
+    """Nearest-rank percentile: the smallest value with at least ``fraction`` (0..1) of them at
+    or below it (p90 of 20 values is the 18th smallest); NaN for none."""
+    ordered = sorted(values)
+    if not ordered:
+        return math.nan
+    rank = max(1, math.ceil(fraction * len(ordered)))
+    return ordered[rank - 1]
+
+
+def median(values) -> float:
+    """The median of ``values``; NaN for none (a row with nothing measured)."""
+    values = list(values)
+    return statistics.median(values) if values else math.nan
 
 
 def median_time(fn: Callable[[], object], repeat: int = 7, warmup: int = 1) -> float:

@@ -27,15 +27,15 @@ from __future__ import annotations
 
 import contextlib
 import importlib.util
-import math
 import os
 import re
-import statistics
 import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import ClassVar
+
+from ._harness import median, percentile
 
 REPO = Path(__file__).resolve().parents[1]
 ROOT_ENV = "KFANIM_BENCH_ROOT"  # another checkout to measure (its notebooks and its kfanim)
@@ -48,16 +48,6 @@ FPS_3D = 20.0
 STEP_TIMEOUT_MS = 1000.0
 STEP_SPACING_MS = 300.0
 SAME_PICTURE_MS = 2.0  # draws closer than this are one picture (a display cannot tell them apart)
-
-
-def percentile(values, fraction: float) -> float:
-    """Nearest-rank percentile: the smallest value with at least ``fraction`` of them at or
-    below it (p90 of 20 values is the 18th smallest)."""
-    ordered = sorted(values)
-    if not ordered:
-        return math.nan
-    rank = max(1, math.ceil(fraction * len(ordered)))
-    return ordered[rank - 1]
 
 
 def pictures(times, gap_ms: float = SAME_PICTURE_MS) -> list[float]:
@@ -90,7 +80,7 @@ class StepLatency:
 
     @property
     def median_ms(self) -> float:
-        return statistics.median(self.times_ms) if self.times_ms else math.nan
+        return median(self.times_ms)
 
     @property
     def p90_ms(self) -> float:

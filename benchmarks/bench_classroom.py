@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import ast
 import json
-import math
 import os
 import statistics
 import sys
@@ -36,6 +35,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from subprocess import DEVNULL
 from typing import ClassVar
+
+from ._harness import median, percentile
 
 REPO = Path(__file__).resolve().parents[1]
 NOTEBOOKS = REPO / "notebooks"
@@ -135,14 +136,6 @@ _kfanim_result = await _kfanim_drive({steps}, {step_s}, {control!r}, {turn})
 """
 
 
-def percentile(values, q: float) -> float:
-    """Nearest-rank percentile (q in 0..1) of ``values``; NaN for none."""
-    ordered = sorted(values)
-    if not ordered:
-        return math.nan
-    return ordered[min(len(ordered) - 1, max(0, math.ceil(q * len(ordered)) - 1))]
-
-
 def memory_available_mib() -> float:
     for line in Path("/proc/meminfo").read_text().splitlines():
         if line.startswith("MemAvailable:"):
@@ -203,7 +196,7 @@ class ClassroomRow:
 
     @property
     def median_ms(self) -> float:
-        return statistics.median(self.update_ms) if self.update_ms else math.nan
+        return median(self.update_ms)
 
     @property
     def p95_ms(self) -> float:
@@ -211,7 +204,7 @@ class ClassroomRow:
 
     @property
     def frame_median_ms(self) -> float:
-        return statistics.median(self.frame_ms) if self.frame_ms else math.nan
+        return median(self.frame_ms)
 
     @property
     def met(self) -> bool:

@@ -187,7 +187,7 @@ class Viewer:
         self.renders = 0
         self._actors: dict[int, object] = {}
         self._surfaces: dict[int, SmoothSurface] = {}  # smooth meshes, by id of their PolyData
-        self._rest: dict[int, np.ndarray] = {}  # points as added, of the meshes set_pose moves
+        self._rest: dict[int, np.ndarray] = {}  # each mesh's points as added (what set_pose moves)
         self._copies: dict[int, pv.PolyData] = {}  # what the actor draws, if not the mesh itself
         self._posed: set[int] = set()  # meshes whose actor carries their pose (a user matrix)
         self._image = None  # the FrameCanvas of the image backend
@@ -242,7 +242,6 @@ class Viewer:
         if smooth and SmoothSurface.usable(poly):
             surface = SmoothSurface(poly)
             self._surfaces[key] = surface
-            self._rest[key] = np.array(poly.points)
             actor = self.plotter.add_mesh(surface.shown, **style)
             actor.prop.interpolation = "phong"
         elif smooth:  # no faces yet, or lines: VTK's filter, run on every render after a change
@@ -251,11 +250,11 @@ class Viewer:
         elif made_here if posable is None else posable:
             drawn = poly.copy(deep=True)
             self._copies[key] = drawn
-            self._rest[key] = np.array(poly.points)
             actor = self.plotter.add_mesh(drawn, smooth_shading=False, **style)
         else:
             actor = self.plotter.add_mesh(poly, smooth_shading=False, **style)
         self._actors[key] = actor
+        self._rest[key] = np.array(poly.points)
         return poly
 
     def set_visible(self, poly: pv.PolyData, visible: bool) -> None:
@@ -280,7 +279,10 @@ class Viewer:
             self._copies[key].points[:] = points
 
     def set_pose(
-        self, poly: pv.PolyData, matrix: ArrayLike | None = None, translation: ArrayLike = None
+        self,
+        poly: pv.PolyData,
+        matrix: ArrayLike | None = None,
+        translation: ArrayLike | None = None,
     ) -> None:
         """Move ``poly`` to ``matrix @ x + translation`` of the points it was added with.
 
@@ -290,9 +292,10 @@ class Viewer:
         mesh and render in software, plus the normals); a new matrix costs nothing of the
         kind. A matrix that (nearly) squashes space flat cannot carry the normals (they are
         turned by its inverse transpose): the drawn points move instead, with normals
-        recomputed, as ``set_points`` does. A mesh ``set_pose`` cannot move (a flat mesh the
-        caller added without ``posable``) is moved with ``set_points``. A matrix or translation
-        of the wrong shape, or not finite, is refused (ValueError) and nothing moves.
+        recomputed, as ``set_points`` does; so is a mesh whose actor draws it itself (a flat
+        mesh the caller added without ``posable``). A matrix or translation of the wrong shape,
+        or not finite, or a mesh whose number of points changed since it was added, is refused
+        (ValueError) and nothing moves.
         """
         key = id(poly)
         m = np.eye(3) if matrix is None else np.asarray(matrix, dtype=float)
@@ -303,13 +306,14 @@ class Viewer:
             )
         check_finite("matrix", m)
         check_finite("translation", t)
-        rest = self._rest.get(key)
-        if rest is None or rest.shape[0] != poly.n_points:
-            self.set_points(poly, self._moved(np.asarray(poly.points), m, t))
-            return
-        moved = self._moved(rest, m, t)
-        poly.points[:] = moved
-        if not _carries_normals(m):
+        rest = self._rest[key]
+        if rest.shape[0] != poly.n_points:
+            raise ValueError(
+                f"set_pose moves the {rest.shape[0]} points the mesh was added with; it has "
+                f"{poly.n_points} now (move it with set_points)"
+            )
+        poly.points[:] = rest @ m.T + t
+        if not (key in self._surfaces or key in self._copies) or not _carries_normals(m):
             self._draw_points(key, poly.points)
             return
         if key not in self._posed:  # back from drawn points: draw the mesh as added again
@@ -318,10 +322,6 @@ class Viewer:
         pose = np.eye(4)
         pose[:3, :3], pose[:3, 3] = m, t
         self._actors[key].user_matrix = pose
-
-    @staticmethod
-    def _moved(points: np.ndarray, matrix: np.ndarray, translation: np.ndarray) -> np.ndarray:
-        return points @ matrix.T + translation
 
     def add_axes_actor(self, length: float = 1.0, **options) -> WorldAxes:
         """Draw the fixed world axes in the current sub-view (see ``WorldAxes``)."""

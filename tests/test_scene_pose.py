@@ -211,3 +211,18 @@ def test_gimbal_rings_and_markers_are_posed_not_rebuilt():
     assert np.allclose(marker.points, rest + [0.0, 0.2, 0.0])
     assert id(marker) in v._posed
     v.close()
+
+
+def test_a_mesh_whose_points_were_replaced_is_not_posed_from_stale_points(mesh):
+    # The Studio replaces meshes' data in place (another mesh, more ghosts): the points as
+    # added no longer describe it, so a pose is refused rather than drawn from them.
+    import pyvista as pv
+
+    v = scene.Viewer(size=SIZE, backend_name="image")
+    ghosts = v.add_mesh(pv.Sphere(radius=0.2), smooth=False)
+    ghosts.copy_from(pv.Sphere(radius=0.2, theta_resolution=8, phi_resolution=8))
+    before = np.array(ghosts.points)
+    with pytest.raises(ValueError, match="set_pose moves the 842 points the mesh was added"):
+        v.set_pose(ghosts, np.eye(3), (0.1, 0.0, 0.0))
+    assert np.array_equal(ghosts.points, before)
+    v.close()
