@@ -78,9 +78,12 @@ app: $(STAMP)
 $(STAMP): pyproject.toml | system
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -e '.[$(EXTRAS)]'
-	@# the kfanim.nodelay server extension (an editable install skips data-files)
+	@# the kfanim.nodelay server extension and JupyterLab's page config (an editable install
+	@# skips data-files)
 	install -D -m 644 jupyter-config/jupyter_server_config.d/kfanim.json \
 		$(VENV)/etc/jupyter/jupyter_server_config.d/kfanim.json
+	install -D -m 644 jupyter-config/labconfig/page_config.d/kfanim.json \
+		$(VENV)/etc/jupyter/labconfig/page_config.d/kfanim.json
 	@touch $@
 
 # System prerequisites of a fresh Debian machine (checked on every run; it takes milliseconds).

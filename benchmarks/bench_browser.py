@@ -2,7 +2,9 @@
 
 One JupyterLab serves the lessons, one headless chromium (Playwright, the harness of
 ``tests/browser/conftest.py``) opens each notebook once, runs all its cells, and for each
-explorer measures, from the page's own clock (``performance.now()``):
+explorer measures, from the page's own clock (``performance.now()``). The JupyterLab is a
+student's: JupyterLab's default settings (its default windowing mode, not the tests' "none")
+and this environment's page config (``jupyter-config/labconfig``: no busy favicon).
 
 - **slider step**: a slider handle has the focus, ArrowRight/ArrowLeft is pressed; the time from
   just before the key press to the first new picture drawn in that explorer. Steps that leave the
@@ -528,7 +530,9 @@ def run(quick: bool = False, root: str | os.PathLike | None = None, log=None) ->
         try:
             with (
                 _kernel_path(root),
-                harness.running_jupyterlab(root, Path(home)) as server,
+                harness.running_jupyterlab(
+                    root, Path(home), harness.STUDENT_LAB_SETTINGS
+                ) as server,
                 sync_playwright() as playwright,
             ):
                 browser = playwright.chromium.launch(

@@ -54,12 +54,20 @@ CHROMIUM_ARGS = [
     "--no-first-run",
     "--disable-quic",
 ]
-LAB_SETTINGS = {
+# A student's JupyterLab is JupyterLab's defaults; these are for any test server: never save
+# the lesson notebooks (their stored outputs are the repository's), no "get notified about
+# Jupyter news?" prompt over the page.
+STUDENT_LAB_SETTINGS = {
     "@jupyterlab/docmanager-extension/plugin": {"autosave": False},
-    # every cell in the page: with windowing, a cell scrolled out of view is not in the DOM,
-    # so an explorer far down a long lesson could not be found (or marked) by the tests
-    "@jupyterlab/notebook-extension/tracker": {"windowingMode": "none"},
     "@jupyterlab/apputils-extension/notification": {"fetchNews": "false"},
+}
+# The tests' JupyterLab adds: every cell laid out in the page ("none": with windowing, a cell
+# scrolled out of view may not be in the DOM or not laid out, so an explorer far down a long
+# lesson could not be found, marked or measured by the tests). python -m benchmarks measures a
+# student's page, with JupyterLab's default windowing ("contentVisibility").
+LAB_SETTINGS = {
+    **STUDENT_LAB_SETTINGS,
+    "@jupyterlab/notebook-extension/tracker": {"windowingMode": "none"},
 }
 SERVER_START_TIMEOUT = 90.0  # seconds: a cold JupyterLab on a busy 2-core machine is slow
 RUN_ALL_TIMEOUT = 120.0
@@ -153,16 +161,15 @@ def stop_server(process: subprocess.Popen) -> None:
         process.wait(timeout=10)
 
 
-def server_env(home: Path) -> dict:
-    """The environment of a test server: its own Jupyter config, runtime and data folders."""
+def server_env(home: Path, lab_settings: dict | None = None) -> dict:
+    """The environment of a test server: its own Jupyter config, runtime and data folders, and
+    JupyterLab settings (``LAB_SETTINGS`` unless given)."""
     env = dict(os.environ)
     for name in ("JUPYTER_CONFIG_DIR", "JUPYTER_RUNTIME_DIR", "IPYTHONDIR"):
         folder = home / name.lower()
         folder.mkdir(parents=True, exist_ok=True)
         env[name] = str(folder)
-    # JupyterLab's own settings: never save the lesson notebooks (their stored outputs are the
-    # repository's), no "get notified about Jupyter news?" prompt over the page.
-    for plugin, setting in LAB_SETTINGS.items():
+    for plugin, setting in (LAB_SETTINGS if lab_settings is None else lab_settings).items():
         path = home / "lab-settings" / f"{plugin}.jupyterlab-settings"
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(json.dumps(setting))
@@ -176,8 +183,11 @@ def root_flag() -> list[str]:
 
 
 @contextlib.contextmanager
-def running_jupyterlab(root: Path, home: Path) -> Iterator[Server]:
-    """JupyterLab on 127.0.0.1:<free port> serving ``root``; ``home`` holds its config and log."""
+def running_jupyterlab(
+    root: Path, home: Path, lab_settings: dict | None = None
+) -> Iterator[Server]:
+    """JupyterLab on 127.0.0.1:<free port> serving ``root``; ``home`` holds its config and log;
+    its settings are ``lab_settings`` (default ``LAB_SETTINGS``)."""
     port, token = free_port(), secrets.token_hex(16)
     workspaces = home / "workspaces"
     workspaces.mkdir(parents=True, exist_ok=True)
@@ -191,7 +201,7 @@ def running_jupyterlab(root: Path, home: Path) -> Iterator[Server]:
         *root_flag(),
     ]  # fmt: skip
     log = home / "jupyterlab.log"
-    process = start_server(command, server_env(home), log, cwd=root)
+    process = start_server(command, server_env(home, lab_settings), log, cwd=root)
     server = Server(f"http://127.0.0.1:{port}", token, log)
     try:
         wait_for_http(server.url("/api/status"), process, log, SERVER_START_TIMEOUT)

@@ -5,7 +5,9 @@ the pointer and shows the value on the slider's steps, the readout, the handle's
 ``aria-valuenow`` and the kernel's value agree, the explorer shows it, and what cannot be a
 value (text, a number past the end) changes nothing or is clipped to the range, as on an
 ipywidgets slider. The slider looks like the ipywidgets slider it replaces (same elements and
-classes: the page's ipywidgets styles draw it).
+classes: the page's ipywidgets styles draw it). While a slider is dragged, the kernel goes busy
+and idle for every value, and the page's icon stays as it is (the environment's JupyterLab page
+config turns off the busy favicon, ``jupyter-config/labconfig``).
 """
 
 from __future__ import annotations
@@ -42,6 +44,19 @@ def handle_centre(control) -> float:
     return box["x"] + box["width"] / 2
 
 
+# Counts, from now on, the kernel's busy periods and the swaps of the page's icon (JupyterLab's
+# busy favicon moves rel="icon" from one <link> to another).
+WATCH_ICON_JS = """() => {
+    const watch = window.kfIconWatch = {busy: 0, swaps: 0};
+    new MutationObserver((changes) => {
+        watch.swaps += changes.filter((c) => c.target.tagName === 'LINK').length;
+    }).observe(document.head, {attributes: true, attributeFilter: ['rel'], subtree: true});
+    window.jupyterapp.shell.currentWidget.sessionContext.statusChanged.connect((_, status) => {
+        if (status === 'busy') watch.busy += 1;
+    });
+}"""
+
+
 def wait_for_u(page, expected: float) -> None:
     assert eventually(page, lambda: abs(ask(page, "_e.u") - expected) < 1e-9), (
         ask(page, "_e.u"),
@@ -69,7 +84,9 @@ def test_the_u_slider_follows_the_mouse_the_keys_and_the_readout(page, jupyterla
     shots.take(u, "start")
 
     # 1. the handle grabbed and dragged with the mouse to 0.30 of the track: it stays under the
-    # pointer, the value is on the slider's steps (0.01), everybody agrees on it
+    # pointer, the value is on the slider's steps (0.01), everybody agrees on it; the kernel
+    # went busy for the values, and the page's icon never changed
+    page.evaluate(WATCH_ICON_JS)
     box = track(u)
     y = box["y"] + box["height"] / 2
     page.mouse.move(handle_centre(u), y)
@@ -81,6 +98,8 @@ def test_the_u_slider_follows_the_mouse_the_keys_and_the_readout(page, jupyterla
     assert abs(handle_centre(u) - target) <= HANDLE_TOLERANCE_PX
     page.mouse.up()
     agrees(page, u, 0.3)
+    watch = page.evaluate("window.kfIconWatch")
+    assert watch["busy"] >= 3 and watch["swaps"] == 0, watch
     shots.take(explorer, "dragged-to-0.30")
 
     # 2. a press on the track moves the handle there; dragged on past the end it stops at 1
