@@ -25,13 +25,19 @@ class GraphEditor:
     def __init__(self, ax) -> None:
         self.ax = ax
         self.curve_lines = [ax.plot([], [], color=c, lw=1.6)[0] for c in COMPONENT_COLORS]
+        # Keys are not clipped by the axes: a key dragged past the edge is held at the edge
+        # (the limits are frozen during a drag), and it is drawn whole there, not cut in half.
         self.key_marks = [
-            ax.plot([], [], ls="none", marker="o", ms=6, color=c, mec="white", mew=0.8)[0]
+            ax.plot(
+                [], [], ls="none", marker="o", ms=6, color=c, mec="white", mew=0.8,
+                clip_on=False,
+            )[0]
             for c in COMPONENT_COLORS
-        ]
+        ]  # fmt: skip
         self.selected = ax.plot(
-            [], [], ls="none", marker="o", ms=12, mfc="none", mec=SELECTED_COLOR, mew=2.0
-        )[0]
+            [], [], ls="none", marker="o", ms=12, mfc="none", mec=SELECTED_COLOR, mew=2.0,
+            clip_on=False,
+        )[0]  # fmt: skip
         self.cursor = ax.axvline(0.0, color=plot.COLORS["cursor"], lw=1.2)
 
     @property

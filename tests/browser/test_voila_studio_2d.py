@@ -288,7 +288,7 @@ def test_studio_timeline_and_graph_editor_keys_follow_the_mouse(voila, page, sho
     after = float(field(studio, "throttle").input_value())
     assert after == held
     # bounded: at most a few times what the pointer travelled inside the graph (the issue's
-    # run-away explorers reached 131.5); where it should be exactly: the xfail test below
+    # run-away explorers reached 131.5); where it should be exactly: the test below
     assert np.isfinite(after) and raised < after < raised + 4.0 * (start[1] - top) / per_unit
     keys = blobs(figure, GRAPH_KEY, (0.42, 1.0))
     assert len(keys) == 6, keys  # every key still drawn inside the graph
@@ -322,24 +322,22 @@ def test_studio_refusal_names_the_other_key_by_its_time_not_a_number_of_another_
 
 
 def graph_top(canvas) -> float:
-    """The canvas row of the graph editor's top edge: the top of its left spine (the longest
-    dark vertical line in the lower part of the figure)."""
+    """The canvas row of the graph editor's top edge: the top of its left spine, the longest
+    unbroken dark vertical line in the lower part of the figure (not counting what lies in
+    the same column above it with a gap between, as the title's first letter does)."""
     pixels = canvas_pixels(canvas)[..., :3].astype(int)
     dark = np.all(pixels < 110, axis=-1)
     start = int(0.42 * dark.shape[0])
     column = int(np.argmax(dark[start:].sum(axis=0)))
-    return float(start + np.flatnonzero(dark[start:, column])[0])
+    rows = np.flatnonzero(dark[start:, column]) + start
+    runs = np.split(rows, np.flatnonzero(np.diff(rows) > 1) + 1)
+    return float(max(runs, key=len)[0])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "open defect: with the graph's limits frozen during the drag and the pointer clamped "
-        "to the graph, the key dragged 12 px past the top is still drawn 17 px below the top "
-        "in the page (kernel-side, tests/test_studio.py holds it at the edge)"
-    ),
-)
 def test_studio_graph_key_dragged_to_the_top_stays_under_the_pointer(voila, page, shots):
+    """A key dragged 12 px past the graph's top is held at the top (the limits are frozen
+    during the drag), and drawn whole there: keys are not clipped by the axes (a clipped key
+    at the edge was cut in half, and the half left could not be found)."""
     studio, figure, uncaught = open_studio(page, voila)
     step_frames(page, studio, 10)  # the time cursor off the keys at t = 0
     studio.locator(".widget-dropdown select").first.select_option(label="throttle")
@@ -354,5 +352,7 @@ def test_studio_graph_key_dragged_to_the_top_stays_under_the_pointer(voila, page
     shots.take(page, "held-at-the-top")
     held = blobs(figure, GRAPH_KEY, (0.42, 1.0))
     page.mouse.up()
+    assert len(held) == 6, held  # every key drawn whole, the held one too
     key = min(held, key=lambda c: abs(c[0] - keys[1][0]))
+    assert abs(key[0] - keys[1][0]) <= 1.0  # straight up: its time stays
     assert abs(key[1] - top) <= 4.0, f"the key is {key[1] - top:.0f} px below the graph's top"
