@@ -9,8 +9,11 @@ a command (pixel coordinates, y down, colours as CSS) with its vertices in one f
 ``kfanim.canvas.FigureWidget`` sends the commands with the frame, the page keeps the background
 picture and draws the commands over it with the canvas 2D API (``data/frame_canvas.js``).
 
-What cannot be expressed that way (images, hatches, clip paths, sketch styles, mathtext)
-raises ``Unsupported``; the caller then draws that frame with Agg, exactly as before. ``replay``
+A collection whose items share one style (quiver arrows, line segments) is recorded item by
+item with its style worked out once (``python -m benchmarks --only explorers``: the local /
+global explorer's update 11.1-12.0 -> 9.6-9.9 ms). What cannot be expressed that way (images,
+hatches, clip paths, sketch styles, mathtext, a dashed collection of zero width) raises
+``Unsupported``; the caller then draws that frame with Agg, exactly as before. ``replay``
 draws recorded commands with Agg again: the tests compare it with Agg's own drawing, which
 checks that nothing of a drawn artist is lost on the way.
 """
@@ -20,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.backend_bases import GraphicsContextBase, RendererBase
 from matplotlib.path import Path
+from matplotlib.transforms import IdentityTransform
 
 __all__ = ["Layer", "RecordingRenderer", "Unsupported", "record", "replay"]
 
@@ -176,6 +180,60 @@ class RecordingRenderer(RendererBase):
         if "stroke" in style and gc.get_snap() is not False and _should_snap(codes, xy):
             xy = _snapped(xy, style["lw"])
         self.layer.commands.append({"k": "path", "v": self.layer.add_vertices(xy, codes), **style})
+
+    def draw_path_collection(
+        self, gc, master_transform, paths, all_transforms, offsets, offset_trans, facecolors,
+        edgecolors, linewidths, linestyles, antialiaseds, urls, offset_position, **kwargs,
+    ):  # fmt: skip
+        """A collection whose items share one style (quiver arrows, line segments): one
+        ``path`` command per item, as matplotlib's own loop records them, with the style
+        worked out once. Collections whose items differ in style take matplotlib's loop."""
+        hatchcolors = kwargs.get("hatchcolors")  # matplotlib 3.11 and later
+        hatchcolors = [] if hatchcolors is None else hatchcolors
+        per_item = (facecolors, edgecolors, linewidths, linestyles, antialiaseds, hatchcolors)
+        try:
+            if any(len(values) > 1 for values in per_item) or not len(paths):
+                return super().draw_path_collection(
+                    gc, master_transform, paths, all_transforms, offsets, offset_trans,
+                    facecolors, edgecolors, linewidths, linestyles, antialiaseds, urls,
+                    offset_position, **kwargs,
+                )  # fmt: skip
+            # The one style by matplotlib's own rules (transparent edges and faces dropped, no
+            # edge colour no stroke): its generator, for one item at the origin.
+            extra = {"hatchcolors": hatchcolors} if "hatchcolors" in kwargs else {}
+            first = next(
+                self._iter_collection(
+                    gc, [None], np.zeros((1, 2)), IdentityTransform(), facecolors, edgecolors,
+                    linewidths, linestyles, antialiaseds, list(urls)[:1], offset_position,
+                    **extra,
+                ),
+                None,
+            )  # fmt: skip
+        except ValueError as exc:  # e.g. dashes of a zero line width, which Agg draws as none
+            raise Unsupported(f"collection style: {exc}") from exc
+        if first is None:
+            return
+        gc0, face = first[3], first[4]
+        style = self._style(gc0, face)
+        if "stroke" not in style and "fill" not in style:
+            return
+        snap = "stroke" in style and gc0.get_snap() is not False
+        raw = list(self._iter_collection_raw_paths(master_transform, paths, all_transforms))
+        places = offset_trans.transform(offsets) if len(offsets) else np.zeros((1, 2))
+        for i in range(max(len(raw), len(offsets))):
+            path, transform = raw[i % len(raw)]
+            xo, yo = places[i % len(places)]
+            if not (np.isfinite(xo) and np.isfinite(yo)):
+                continue
+            if xo != 0 or yo != 0:
+                transform = transform.frozen().translate(xo, yo)
+            xy, codes = self._pixels(path, transform, clip=face is None)
+            if not len(codes):
+                continue
+            if snap and _should_snap(codes, xy):
+                xy = _snapped(xy, style["lw"])
+            command = {"k": "path", "v": self.layer.add_vertices(xy, codes), **style}
+            self.layer.commands.append(command)
 
     def draw_markers(self, gc, marker_path, marker_trans, path, trans, rgbFace=None):
         style = self._style(gc, rgbFace)

@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 
 pytest.importorskip("anywidget")
 
+import matplotlib  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 from browser.conftest import pixel_mismatch  # noqa: E402
 from matplotlib.patches import Polygon, Rectangle  # noqa: E402
@@ -146,6 +147,113 @@ def test_any_line_data_and_style_is_recorded_as_agg_draws_it(points, style):
     # Agg and the recording take the same geometry; antialiasing of dashes restarted at a
     # NaN gap may differ by a few edge pixels.
     assert differing(direct, replayed) < 0.002
+    plt.close(figure)
+
+
+# Collections: line segments, filled polygons and quiver arrows, in one style for every item
+# (one command per item, the style worked out once) or, with several colours, in matplotlib's
+# own per-item loop; offsets on and off the canvas and not finite (an item matplotlib skips).
+OFFSET = st.one_of(st.floats(-3.0, 3.0), st.just(float("nan")))
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    kind=st.sampled_from(["segments", "polygons", "quiver"]),
+    count=st.integers(1, 8),
+    seed=st.integers(0, 2**16),
+    colours=st.sampled_from([1, 3]),
+    alpha=st.sampled_from([1.0, 0.5]),
+    width=st.sampled_from([0.0, 1.0, 2.5]),
+    dashed=st.booleans(),
+    offsets=st.lists(st.tuples(OFFSET, OFFSET), max_size=3),
+)
+def test_any_collection_is_recorded_as_agg_draws_it(
+    kind, count, seed, colours, alpha, width, dashed, offsets
+):
+    from matplotlib.collections import LineCollection, PolyCollection
+
+    figure, ax = plt.subplots(figsize=(3, 2), dpi=80)
+    ax.set_xlim(-2, 2)
+    ax.set_ylim(-2, 2)
+    rng = np.random.default_rng(seed)
+    palette = ["C0", "C3", "#12ab34"][:colours]
+    style = {"alpha": alpha, "linewidths": width, "linestyles": "--" if dashed else "-"}
+    if kind == "segments":
+        lines = rng.uniform(-2.5, 2.5, (count, 2, 2))
+        lines[: count // 2, 1, 0] = lines[: count // 2, 0, 0]  # some vertical: snapped
+        artist = ax.add_collection(LineCollection(lines, colors=palette, **style))
+    elif kind == "polygons":
+        shapes = rng.uniform(-1.5, 1.5, (count, 1, 2)) + rng.uniform(-0.4, 0.4, (count, 4, 2))
+        artist = ax.add_collection(
+            PolyCollection(shapes, facecolors=palette, edgecolors="k", **style)
+        )  # fmt: skip
+    else:
+        x, y, u, v = rng.uniform(-1.5, 1.5, (4, count))
+        artist = ax.quiver(x, y, u, v, color=palette, angles="xy", scale_units="xy", scale=1)
+        artist.set_alpha(alpha)
+    if offsets and kind != "quiver":
+        artist.set_offsets(np.array(offsets, dtype=float))
+        artist.set_offset_transform(ax.transData)
+    if dashed and width == 0.0 and kind != "quiver":
+        # matplotlib's own loop cannot scale dashes to a zero width (Agg's C++ loop draws no
+        # stroke): refused, so the frame is drawn with Agg
+        figure.canvas.draw()
+        with pytest.raises(vector_layer.Unsupported, match="dash"):
+            vector_layer.record([artist], figure.canvas.get_renderer())
+        plt.close(figure)
+        return
+    direct, replayed, layer = agg_and_replay(figure, [artist])
+    assert np.isfinite(layer.floats).all()
+    assert differing(direct, replayed) < 2e-3
+    plt.close(figure)
+
+
+@pytest.mark.parametrize("width", [1.0, 2.0])
+def test_rectilinear_segments_are_snapped_to_pixels_as_agg_snaps_them(width):
+    """Vertical and horizontal segments (the lessons' cursors and guide lines) at fractional
+    places: Agg snaps them to the pixel grid, and so does the recording, pixel for pixel."""
+    from matplotlib.collections import LineCollection
+
+    figure, ax = plt.subplots(figsize=(3, 2), dpi=80)
+    ax.set_xlim(-2, 2)
+    ax.set_ylim(-2, 2)
+    places = np.linspace(-1.7, 1.7, 8) + 0.013
+    segments = [[(x, -1.5), (x, 1.5)] for x in places] + [[(-1.5, y), (1.5, y)] for y in places]
+    artist = ax.add_collection(LineCollection(segments, colors="k", linewidths=width))
+    direct, replayed, layer = agg_and_replay(figure, [artist])
+    assert len(layer.commands) == len(segments)
+    assert differing(direct, replayed) == 0.0
+    plt.close(figure)
+
+
+def test_a_collection_in_one_style_works_its_style_out_once(monkeypatch):
+    """One style for every item: one command per item and one style worked out, not one
+    per item; several colours: matplotlib's loop, one style per item."""
+    from matplotlib.collections import LineCollection
+
+    figure, ax = plt.subplots(figsize=(3, 2), dpi=80)
+    ax.set_xlim(0, 10)
+    ax.set_ylim(0, 1)
+    one = ax.add_collection(LineCollection([[(i, 0.1), (i + 0.5, 0.9)] for i in range(8)]))
+    many = ax.add_collection(
+        LineCollection([[(i, 0.9), (i + 0.5, 0.1)] for i in range(8)], colors=["C0", "C1"])
+    )  # fmt: skip
+    calls = []
+    style = vector_layer.RecordingRenderer._style
+    monkeypatch.setattr(
+        vector_layer.RecordingRenderer, "_style",
+        lambda self, gc, face: calls.append(1) or style(self, gc, face),
+    )  # fmt: skip
+    figure.canvas.draw()
+    renderer = figure.canvas.get_renderer()
+    layer = vector_layer.record([one], renderer)
+    assert (len(layer.commands), len(calls)) == (8, 1)
+    calls.clear()
+    layer = vector_layer.record([many], renderer)
+    assert (len(layer.commands), len(calls)) == (8, 8)
+    assert {c["stroke"] for c in layer.commands} == {
+        vector_layer._css(matplotlib.colors.to_rgba(c)) for c in ("C0", "C1")
+    }
     plt.close(figure)
 
 
