@@ -235,6 +235,13 @@ class FrameCanvas(anywidget.AnyWidget):
             self._flush_scheduled = False
             self._send_if_ready()
 
+    def flush(self) -> None:
+        """Send the newest picture now if the page is ready for it, not at the event loop's
+        next turn: for a caller that goes on working in the loop's thread (a 3D explorer
+        renders its scene after updating its plot), so the picture does not wait for it."""
+        with self._frame_lock:
+            self._send_if_ready()
+
     def _send_if_ready(self) -> None:
         if not self._dirty or self._frame is None or self._view_count == 0:
             return

@@ -467,3 +467,33 @@ def test_a_slider_moved_from_another_thread_updates_in_the_scenes_thread():
         explorer.viewer.close()
 
     asyncio.run(main())
+
+
+def test_a_3d_explorers_plot_leaves_before_its_scene_is_rendered():
+    """In the kernel, a canvas sends at the event loop's next turn; a 3D explorer's update runs
+    in that loop's thread and renders its scene after updating its plot, so the plot's new
+    picture waited for the render (30 ms in the browser). It now leaves first."""
+    import asyncio
+
+    from benchmarks._harness import connect_page
+
+    async def order_of_events() -> list[str]:
+        explorer = interpolation_comparison_explorer()
+        events: list[str] = []
+        canvas = explorer.figure.canvas
+        connect_page(canvas)
+        drawn = canvas.send
+        canvas.send = lambda message, buffers=None: (
+            events.append(message.get("type")) or drawn(message, buffers)
+        )
+        render = explorer.viewer._render_window
+        explorer.viewer._render_window = lambda: (events.append("render"), render())[1]
+        await asyncio.sleep(0)  # what the construction pushed
+        events.clear()
+        explorer.controls["u"].value = 0.3
+        await asyncio.sleep(0)
+        return events
+
+    events = asyncio.run(order_of_events())
+    assert "frame" in events and "render" in events, events
+    assert events.index("frame") < events.index("render"), events

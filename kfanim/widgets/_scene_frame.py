@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import scene
+from ..canvas import FrameCanvas
 from ..mesh import Mesh, default_mesh
 from ._base import Explorer, from_page, guarded, in_scene_thread
 from ._layout import arrange
@@ -116,6 +117,11 @@ class SceneExplorer(Explorer):
     def update(self) -> None:
         """Recompute what the controls say and render (in the thread that owns the scene)."""
         self._update()
+        # The plot's new picture leaves now: it would otherwise wait for the render, since the
+        # canvas sends at the event loop's next turn (up to 30 ms in the browser).
+        canvas = getattr(getattr(self, "figure", None), "canvas", None)
+        if isinstance(canvas, FrameCanvas):
+            canvas.flush()
         self.viewer.render()
         self.updates += 1
 
