@@ -170,16 +170,20 @@ class RecordingRenderer(RendererBase):
         return style
 
     # -- drawing ---------------------------------------------------------------------------
-    def draw_path(self, gc, path, transform, rgbFace=None):
-        style = self._style(gc, rgbFace)
-        if "stroke" not in style and "fill" not in style:
-            return
-        xy, codes = self._pixels(path, transform, clip=rgbFace is None)
+    def _add_path(self, path, transform, style: dict, filled: bool, snap: bool) -> None:
+        """One ``path`` command in ``style`` (a line is cut at the canvas' edge, a filled shape
+        is not; a stroke is snapped as Agg snaps it unless ``snap`` is False)."""
+        xy, codes = self._pixels(path, transform, clip=not filled)
         if not len(codes):
             return
-        if "stroke" in style and gc.get_snap() is not False and _should_snap(codes, xy):
+        if snap and "stroke" in style and _should_snap(codes, xy):
             xy = _snapped(xy, style["lw"])
         self.layer.commands.append({"k": "path", "v": self.layer.add_vertices(xy, codes), **style})
+
+    def draw_path(self, gc, path, transform, rgbFace=None):
+        style = self._style(gc, rgbFace)
+        if "stroke" in style or "fill" in style:
+            self._add_path(path, transform, style, rgbFace is not None, gc.get_snap() is not False)
 
     def draw_path_collection(
         self, gc, master_transform, paths, all_transforms, offsets, offset_trans, facecolors,
@@ -217,7 +221,7 @@ class RecordingRenderer(RendererBase):
         style = self._style(gc0, face)
         if "stroke" not in style and "fill" not in style:
             return
-        snap = "stroke" in style and gc0.get_snap() is not False
+        snap = gc0.get_snap() is not False
         raw = list(self._iter_collection_raw_paths(master_transform, paths, all_transforms))
         places = offset_trans.transform(offsets) if len(offsets) else np.zeros((1, 2))
         for i in range(max(len(raw), len(offsets))):
@@ -227,13 +231,7 @@ class RecordingRenderer(RendererBase):
                 continue
             if xo != 0 or yo != 0:
                 transform = transform.frozen().translate(xo, yo)
-            xy, codes = self._pixels(path, transform, clip=face is None)
-            if not len(codes):
-                continue
-            if snap and _should_snap(codes, xy):
-                xy = _snapped(xy, style["lw"])
-            command = {"k": "path", "v": self.layer.add_vertices(xy, codes), **style}
-            self.layer.commands.append(command)
+            self._add_path(path, transform, style, face is not None, snap)
 
     def draw_markers(self, gc, marker_path, marker_trans, path, trans, rgbFace=None):
         style = self._style(gc, rgbFace)
