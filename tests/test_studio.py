@@ -809,3 +809,28 @@ def test_the_latency_benchmark_runs():
     assert [row.name for row in rows][0] == "studio: time slider -> 3D view + timeline"
     assert all(isinstance(row, Latency) and row.target_ms == 50.0 for row in rows)
     assert all(row.median_ms > 0 for row in rows)  # timed, not judged: speed is make bench's
+
+
+# -- the Play button and the frame slider are linked in the page --------------------------------
+@pytest.mark.parametrize("make", [st.Studio, kf.widgets.application.keypress_explorer])
+def test_plays_value_from_the_page_is_not_copied_back_into_the_slider(make):
+    """The page's link moves the slider with Play (and Play with the slider) and both models
+    send their value. A Play value the kernel copied into the slider went back to the page as
+    the kernel's change, after the page had moved on: an older frame set the slider back. Only
+    a Play value set in Python moves the slider in the kernel."""
+    from test_widgets_edges import RecordingComm
+
+    app = make()
+    try:
+        app.frame.comm, app.play.comm = slider, _ = RecordingComm(), RecordingComm()
+        app.play.set_state({"value": 12})  # the page: the link sends Play's value first ...
+        assert [m for m in slider.sent if m.get("method") == "update"] == []
+        app.frame.set_state({"value": 12})  # ... then the slider's
+        assert [m for m in slider.sent if m.get("method") == "update"] == []
+        assert app.frame.value == 12 and app.time == pytest.approx(12 / app.animation.fps)
+        app.play.value = 20  # Python's Play value: the kernel moves the slider, and says so
+        assert app.frame.value == 20 and slider.shown() == 20
+        assert app.time == pytest.approx(20 / app.animation.fps)
+        assert app.last_error is None
+    finally:
+        app.viewer.close()

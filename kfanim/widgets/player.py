@@ -4,13 +4,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._base import guarded
+from ._base import from_page, guarded
 
 __all__ = ["FramePlayer"]
 
 
 class FramePlayer:
     """Mixin: a Play button jslinked to a frame slider (``self.play``, ``self.frame``).
+
+    The link works in the page; a Play value set in Python (no page, or a script) moves the
+    slider here.
 
     Frame k shows ``time = k / fps`` of ``self.animation``; the subclass defines ``viewer``,
     ``_syncing`` and ``show_frame()`` (decorated ``@in_scene_thread``: a burst of slider events
@@ -19,7 +22,13 @@ class FramePlayer:
 
     @guarded
     def _on_play(self, change) -> None:
-        if not self._syncing and self.frame.value != change["new"]:
+        # Play's value from the page: the page's link has moved the slider there already, and
+        # the slider's own message follows. Copying the value into the slider here would be a
+        # change of the kernel's, sent to the page after it, where a later key press may
+        # already have moved the slider on: the old frame would set it back.
+        if self._syncing or from_page(change):
+            return
+        if self.frame.value != change["new"]:
             self.frame.value = change["new"]
 
     @guarded

@@ -169,9 +169,8 @@ def test_studio_timeline_and_graph_editor_keys_follow_the_mouse(voila, page, sho
     # -- the frame slider, ten steps with the keyboard: the clock and the cursor move (off the
     # keys at t = 0, which it covered)
     frame, clock = step_frames(page, studio, 10)
-    # the clock shows the slider's frame (some of ten quick presses may be lost: a step the
-    # kernel sends back late sets the slider back)
-    assert frame is not None and 5 <= frame <= 10, (frame, clock)
+    # the clock shows the slider's frame, every press counted
+    assert frame == 10, (frame, clock)
     settle(page, figure)
 
     # -- the timeline: four tracks; throttle (the last row) has 6 keys
@@ -356,3 +355,31 @@ def test_studio_graph_key_dragged_to_the_top_stays_under_the_pointer(voila, page
     key = min(held, key=lambda c: abs(c[0] - keys[1][0]))
     assert abs(key[0] - keys[1][0]) <= 1.0  # straight up: its time stays
     assert abs(key[1] - top) <= 4.0, f"the key is {key[1] - top:.0f} px below the graph's top"
+
+
+@pytest.mark.parametrize("gap_ms", [80, 30])
+def test_studio_frame_slider_keeps_every_key_press(voila, page, gap_ms):
+    """Twenty presses of ArrowRight on the frame slider, at a student's pace (80 ms) and at a
+    held key's repeat rate (30 ms), end on frame 20, and the clock says so. The slider and the
+    Play button are linked in the page; the kernel used to copy Play's value back into the
+    slider as its own change, which reached the page after later presses and set the slider
+    back (a few presses of ten were lost)."""
+    studio, figure, uncaught = open_studio(page, voila)
+    slider = studio.locator(".widget-slider", has_text="frame")
+    handle = slider.locator(".noUi-handle").first
+    handle.focus()
+    for _ in range(20):
+        handle.press("ArrowRight")
+        page.wait_for_timeout(gap_ms)
+    clock = studio.get_by_text("fps)")
+    expected = f"t = {20 / FPS:5.2f} s".replace("  ", " ")
+
+    def settled():
+        shown = int(slider.locator(".widget-readout").inner_text())
+        return shown if shown == 20 and clock.inner_text().startswith(expected) else None
+
+    wait_for(page, settled)
+    page.wait_for_timeout(1000)  # nothing the kernel sends late moves it afterwards
+    assert int(slider.locator(".widget-readout").inner_text()) == 20
+    assert clock.inner_text().startswith(expected), clock.inner_text()
+    assert voila_errors(page, uncaught) == []
