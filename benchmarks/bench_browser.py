@@ -14,7 +14,10 @@ and this environment's page config (``jupyter-config/labconfig``: no busy favico
   delivers a real mouse's moves; a driver round trip per move would be slower than the page):
   (a) a slider handle, (b) in lessons 02-04 a key or control point on the figure, (c) in the 3D
   views a drag-to-turn on the scene. Pictures per second drawn during the drag (targets: 30 for
-  2D, 20 for 3D) and the lag, from the release to the last picture.
+  2D, 20 for 3D) and the lag, from the release to the last picture. Each drag is made three
+  times in a row; the row is the median one (by pictures per second), and "range" shows the
+  slowest and the fastest: on a shared 2-core machine one drag can be slowed by a third by
+  something else that ran meanwhile, which a single drag would report as the explorer's rate.
 
 A "picture" is a frame drawn on the explorer's ``kfanim.canvas.FrameCanvas`` (its window event
 ``kfanim-frame``). To compare with an older checkout, set ``KFANIM_BENCH_ROOT`` to its folder:
@@ -33,7 +36,7 @@ import os
 import re
 import sys
 import tempfile
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import ClassVar
 
@@ -49,6 +52,7 @@ FPS_2D = 30.0
 FPS_3D = 20.0
 STEP_TIMEOUT_MS = 1000.0
 STEP_SPACING_MS = 300.0
+DRAG_REPEATS = 3  # drags per row (the median one is reported; ``quick`` makes one)
 SAME_PICTURE_MS = 2.0  # draws closer than this are one picture (a display cannot tell them apart)
 
 
@@ -117,12 +121,14 @@ class DragRate:
     target_fps: float
     moves: int = 0
     picture: str = "canvas"
+    rates: tuple[float, ...] = ()  # pictures per second of each drag made for this row
     HEADER: ClassVar[tuple[str, ...]] = (
         "browser: drag",
         "picture",
         "moves",
         "pictures",
         "per s",
+        "range",
         "lag ms",
         "target",
     )
@@ -142,9 +148,20 @@ class DragRate:
             str(self.moves),
             str(self.frames),
             f"{self.fps:.1f}",
+            f"{min(self.rates):.1f}-{max(self.rates):.1f}" if len(self.rates) > 1 else "",
             f"{self.lag_ms:.0f}",
             f">= {self.target_fps:g} /s",
         ]
+
+
+def median_drag(drags: list[DragRate]) -> DragRate:
+    """The median of drags made the same way (by pictures per second; of an even number, the
+    slower middle one), with the rates of them all."""
+    if not drags:
+        raise ValueError("median_drag needs at least one drag")
+    ranked = sorted(drags, key=lambda drag: drag.fps)
+    middle = ranked[(len(ranked) - 1) // 2]
+    return replace(middle, rates=tuple(drag.fps for drag in drags))
 
 
 def drag_rate(
@@ -378,13 +395,17 @@ DRAG_PERIOD_MS = 1500.0  # one to-and-fro of the pointer
 
 
 def _drag_row(page, name, kind, press, center, swing, seconds, target) -> DragRate:
-    """Drag (pressed at ``press``, swinging by ``swing`` about ``center``); its row."""
+    """Drag (pressed at ``press``, swinging by ``swing`` about ``center``) ``DRAG_REPEATS``
+    times (once for ``quick``); the row of the median drag."""
     args = [*press, *center, *swing, DRAG_PERIOD_MS, seconds * 1000.0]
-    start, end, moves = page.evaluate(DRAG_JS, args)
-    page.wait_for_timeout(1500)  # the pictures still on their way
-    draws = _draws(page, start, kind)
-    what = "/".join(sorted({w for _, w in draws})) or "none"
-    return drag_rate(name, [t for t, _ in draws], start, end, target, moves, what)
+    drags = []
+    for _ in range(DRAG_REPEATS if seconds >= 3.0 else 1):
+        start, end, moves = page.evaluate(DRAG_JS, args)
+        page.wait_for_timeout(1500)  # the pictures still on their way
+        draws = _draws(page, start, kind)
+        what = "/".join(sorted({w for _, w in draws})) or "none"
+        drags.append(drag_rate(name, [t for t, _ in draws], start, end, target, moves, what))
+    return median_drag(drags)
 
 
 def _slider_drag(page, case: Case, slider, seconds: float) -> DragRate:

@@ -227,6 +227,18 @@ def test_the_browser_benchmark_rows_and_targets():
     assert (drag.frames, drag.seconds, drag.lag_ms) == (4, 1.0, 0.0) and drag.fps == 4.0
     assert drag.met and not bb.drag_rate("y", [900.0, 1250.0], 0.0, 1000.0, 30.0, 60, "c").met
     assert bb.drag_rate("y", [900.0, 1250.0], 0.0, 1000.0, 30.0, 60, "c").lag_ms == 250.0
+    # Three drags: the row is the median one, whatever their order, with the range of all.
+    runs = [bb.drag_rate("z", [float(t) for t in range(0, 1000, step)], 0.0, 1000.0, 30.0, 60, "c")
+            for step in (40, 20, 30)]  # fmt: skip
+    for order in (runs, runs[::-1], runs[1:] + runs[:1]):
+        middle = bb.median_drag(order)
+        assert middle.frames == 34 and middle.fps == 34.0 and middle.met
+        assert sorted(middle.rates) == [25.0, 34.0, 50.0]
+        assert middle.cells()[5] == "25.0-50.0"
+    assert bb.median_drag(runs[:2]).fps == 25.0  # of two, the slower
+    assert bb.median_drag([runs[0]]).cells()[5] == ""  # one drag: no range
+    with pytest.raises(ValueError, match="at least one"):
+        bb.median_drag([])
     lines = runner.format_table([fast, drag]).splitlines()
     assert any(line.startswith("browser: slider step") for line in lines)
     assert next(line for line in lines if line.startswith("x ")).split("|")[-1].strip() == "yes"
