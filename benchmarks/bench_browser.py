@@ -394,12 +394,15 @@ DRAG_JS = """async ([px, py, cx, cy, dx, dy, period, duration]) => {
 DRAG_PERIOD_MS = 1500.0  # one to-and-fro of the pointer
 
 
-def _drag_row(page, name, kind, press, center, swing, seconds, target) -> DragRate:
-    """Drag (pressed at ``press``, swinging by ``swing`` about ``center``) ``DRAG_REPEATS``
-    times (once for ``quick``); the row of the median drag."""
-    args = [*press, *center, *swing, DRAG_PERIOD_MS, seconds * 1000.0]
+def _drag_row(page, name, kind, aim, seconds, target) -> DragRate:
+    """Drag ``DRAG_REPEATS`` times (once for ``quick``); the row of the median drag. Before
+    each, ``aim()`` gives where to press, and the centre and swing of the moves: a slider's
+    handle is pressed where it is now (a press beside the handle of an ipywidgets slider moves
+    it there and drags nothing)."""
     drags = []
     for _ in range(DRAG_REPEATS if seconds >= 3.0 else 1):
+        press, center, swing = aim()
+        args = [*press, *center, *swing, DRAG_PERIOD_MS, seconds * 1000.0]
         start, end, moves = page.evaluate(DRAG_JS, args)
         page.wait_for_timeout(1500)  # the pictures still on their way
         draws = _draws(page, start, kind)
@@ -411,15 +414,16 @@ def _drag_row(page, name, kind, press, center, swing, seconds, target) -> DragRa
 def _slider_drag(page, case: Case, slider, seconds: float) -> DragRate:
     handle = slider.locator(".noUi-handle")
     track = slider.locator(".noUi-target")
-    box, handle_box = track.bounding_box(), handle.bounding_box()
-    x0 = handle_box["x"] + handle_box["width"] / 2
-    y0 = handle_box["y"] + handle_box["height"] / 2
-    middle = box["x"] + box["width"] / 2
+
+    def aim():
+        box, handle_box = track.bounding_box(), handle.bounding_box()
+        x0 = handle_box["x"] + handle_box["width"] / 2
+        y0 = handle_box["y"] + handle_box["height"] / 2
+        middle = box["x"] + box["width"] / 2
+        return (x0, y0), (middle, y0), (box["width"] / 3, 0.0)
+
     kind, target = ("3d", FPS_3D) if case.scene else ("2d", FPS_2D)  # the picture it moves
-    return _drag_row(
-        page, f"{case.name}: slider", kind, (x0, y0), (middle, y0), (box["width"] / 3, 0.0),
-        seconds, target,
-    )  # fmt: skip
+    return _drag_row(page, f"{case.name}: slider", kind, aim, seconds, target)
 
 
 def _key_drag(page, case: Case, explorer, harness, seconds: float) -> DragRate:
@@ -429,7 +433,11 @@ def _key_drag(page, case: Case, explorer, harness, seconds: float) -> DragRate:
     box = canvas.bounding_box()
     fx, fy = keys[len(keys) // 2]
     key = (box["x"] + fx * box["width"], box["y"] + fy * box["height"])
-    return _drag_row(page, f"{case.name}: key", "2d", key, key, (0.0, -25.0), seconds, FPS_2D)
+
+    def aim():  # the same each time: a swing ends where it began
+        return key, key, (0.0, -25.0)
+
+    return _drag_row(page, f"{case.name}: key", "2d", aim, seconds, FPS_2D)
 
 
 def _scene_drag(page, case: Case, explorer, seconds: float) -> DragRate:
@@ -437,7 +445,11 @@ def _scene_drag(page, case: Case, explorer, seconds: float) -> DragRate:
     view.scroll_into_view_if_needed()
     box = view.bounding_box()
     middle = (box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
-    return _drag_row(page, f"{case.name}: turn", "3d", middle, middle, (80.0, 0.0), seconds, FPS_3D)
+
+    def aim():
+        return middle, middle, (80.0, 0.0)
+
+    return _drag_row(page, f"{case.name}: turn", "3d", aim, seconds, FPS_3D)
 
 
 def _measure(page, harness, case: Case, steps: int, seconds: float, log) -> list:
