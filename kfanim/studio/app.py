@@ -17,6 +17,7 @@ from .. import plot
 from ..keyframes import KEY_TIME_TOLERANCE, Animation, KeyframeError, default_animation
 from ..mesh import Mesh, default_mesh
 from ..widgets._base import Explorer, _printable, guarded, in_scene_thread, transaction
+from ..widgets._slider import LiveIntSlider
 from ..widgets.player import FramePlayer
 from .files import (
     MAX_ANIMATION_BYTES,
@@ -141,7 +142,7 @@ class Studio(MouseEditing, FramePlayer, Explorer):
             description="play",
             tooltip="play the animation",
         )
-        self.frame = widgets.IntSlider(
+        self.frame = LiveIntSlider(  # a lesson slider: keeps up with a drag (Play links to it)
             value=0,
             min=0,
             max=1,

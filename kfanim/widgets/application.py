@@ -32,6 +32,7 @@ import numpy as np
 
 from ._base import Explorer, guarded, in_scene_thread
 from ._check import CheckResult, Solution, _call, _fmt, _name, register_solution, solution
+from ._slider import LiveIntSlider
 from .application_keys import (
     PracticeViewer,
     _as_pair,
@@ -565,7 +566,9 @@ class KeyPressExplorer(FramePlayer, Explorer):
             interval=max(1, int(round(1000 / fps))),
             description="play",
         )
-        self.frame = widgets.IntSlider(
+        # a lesson slider: its values keep up with a drag (an ipywidgets slider sends the next
+        # value only once the kernel is idle); Play still moves it through the page's link
+        self.frame = LiveIntSlider(
             value=0, min=0, max=last, description="frame", layout=widgets.Layout(width="340px")
         )
         widgets.jslink((self.play, "value"), (self.frame, "value"))

@@ -358,7 +358,7 @@ def test_studio_graph_key_dragged_to_the_top_stays_under_the_pointer(voila, page
 
 
 @pytest.mark.parametrize("gap_ms", [80, 30])
-def test_studio_frame_slider_keeps_every_key_press(voila, page, gap_ms):
+def test_studio_frame_slider_keeps_every_key_press(voila, page, shots, gap_ms):
     """Twenty presses of ArrowRight on the frame slider, at a student's pace (80 ms) and at a
     held key's repeat rate (30 ms), end on frame 20, and the clock says so. The slider and the
     Play button are linked in the page; the kernel used to copy Play's value back into the
@@ -383,3 +383,4 @@ def test_studio_frame_slider_keeps_every_key_press(voila, page, gap_ms):
     assert int(slider.locator(".widget-readout").inner_text()) == 20
     assert clock.inner_text().startswith(expected), clock.inner_text()
     assert voila_errors(page, uncaught) == []
+    shots.take(page, f"frame-20-at-{gap_ms}-ms")
