@@ -17,7 +17,6 @@ from .. import plot
 from ..keyframes import KEY_TIME_TOLERANCE, Animation, KeyframeError, default_animation
 from ..mesh import Mesh, default_mesh
 from ..widgets._base import Explorer, _printable, guarded, in_scene_thread, transaction
-from ..widgets._slider import LiveIntSlider
 from ..widgets.player import FramePlayer
 from .files import (
     MAX_ANIMATION_BYTES,
@@ -133,26 +132,7 @@ class Studio(MouseEditing, FramePlayer, Explorer):
 
     def _build_time_controls(self) -> None:
         """Play, the frame slider and the clock."""
-        self.play = widgets.Play(
-            value=0,
-            min=0,
-            max=1,
-            step=1,
-            repeat=True,
-            description="play",
-            tooltip="play the animation",
-        )
-        self.frame = LiveIntSlider(  # a lesson slider: keeps up with a drag (Play links to it)
-            value=0,
-            min=0,
-            max=1,
-            description="frame",
-            continuous_update=True,
-            layout=widgets.Layout(width="380px"),
-        )
-        widgets.jslink((self.play, "value"), (self.frame, "value"))
-        self.play.observe(self._on_play, names="value")
-        self.frame.observe(self._on_frame, names="value")
+        self._build_player(1, "380px", tooltip="play the animation")
         self.clock = widgets.HTML(layout=widgets.Layout(width="220px"))
 
     def _build_view_controls(self) -> None:

@@ -32,7 +32,6 @@ import numpy as np
 
 from ._base import Explorer, guarded, in_scene_thread
 from ._check import CheckResult, Solution, _call, _fmt, _name, register_solution, solution
-from ._slider import LiveIntSlider
 from .application_keys import (
     PracticeViewer,
     _as_pair,
@@ -557,23 +556,7 @@ class KeyPressExplorer(FramePlayer, Explorer):
 
         fps = self.animation.fps
         last = max(1, int(round(self.animation.duration * fps)))
-        self.play = widgets.Play(
-            value=0,
-            min=0,
-            max=last,
-            step=1,
-            repeat=True,
-            interval=max(1, int(round(1000 / fps))),
-            description="play",
-        )
-        # a lesson slider: its values keep up with a drag (an ipywidgets slider sends the next
-        # value only once the kernel is idle); Play still moves it through the page's link
-        self.frame = LiveIntSlider(
-            value=0, min=0, max=last, description="frame", layout=widgets.Layout(width="340px")
-        )
-        widgets.jslink((self.play, "value"), (self.frame, "value"))
-        self.play.observe(self._on_play, names="value")
-        self.frame.observe(self._on_frame, names="value")
+        self._build_player(last, "340px", interval=max(1, int(round(1000 / fps))))
         self.log = widgets.HTML(layout=widgets.Layout(min_height="1.5em"))
         rows = "".join(
             f"<tr><td><kbd>{html.escape(key)}</kbd></td><td>{html.escape(what)}</td></tr>"

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import ipywidgets as widgets
 import numpy as np
 
 from ._base import from_page, guarded
+from ._slider import LiveIntSlider
 
 __all__ = ["FramePlayer"]
 
@@ -19,6 +21,19 @@ class FramePlayer:
     ``_syncing`` and ``show_frame()`` (decorated ``@in_scene_thread``: a burst of slider events
     costs one render).
     """
+
+    def _build_player(self, last: int, width: str, interval: int = 100, **play) -> None:
+        """``self.play`` and ``self.frame`` over frames 0..``last``, linked in the page and
+        observed here. The slider is a lesson slider: its values keep up with a drag (an
+        ipywidgets slider sends the next value only once the kernel is idle)."""
+        self.play = widgets.Play(value=0, min=0, max=last, step=1, repeat=True,
+                                 interval=interval, description="play", **play)  # fmt: skip
+        self.frame = LiveIntSlider(
+            value=0, min=0, max=last, description="frame", layout=widgets.Layout(width=width)
+        )
+        widgets.jslink((self.play, "value"), (self.frame, "value"))
+        self.play.observe(self._on_play, names="value")
+        self.frame.observe(self._on_frame, names="value")
 
     @guarded
     def _on_play(self, change) -> None:
