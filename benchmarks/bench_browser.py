@@ -12,9 +12,14 @@ and this environment's page config (``jupyter-config/labconfig``: no busy favico
   as a second and as missed. Targets: median <= 50 ms, p90 <= 100 ms.
 - **drags**, 3 s of pointer moves generated in the page, one per animation frame (as Chromium
   delivers a real mouse's moves; a driver round trip per move would be slower than the page):
-  (a) a slider handle, (b) in lessons 02-04 a key or control point on the figure, (c) in the 3D
-  views a drag-to-turn on the scene. Pictures per second drawn during the drag (targets: 30 for
-  2D, 20 for 3D) and the lag, from the release to the last picture. Each drag is made three
+  (a) a slider handle, swept at constant speed over 90 % of its track, (b) in lessons 02-04 a
+  key or control point on the figure, (c) in the 3D views a drag-to-turn on the scene (both a
+  sine). Pictures per second drawn during the drag (targets: 30 for 2D, 20 for 3D) and the lag,
+  from the release to the last picture. A slider drag also counts the new values the slider
+  showed ("values"): a drag cannot draw more pictures than that, so a slider is swept fast
+  enough to offer a new value on nearly every move (03's tension slider has steps of 0.05: the
+  sine over two thirds of its track used before offered ~34 new values a second, and its row
+  measured that ceiling more than the explorer). Each drag is made three
   times in a row; the row is the median one (by pictures per second), and "range" shows the
   slowest and the fastest: on a shared 2-core machine one drag can be slowed by a third by
   something else that ran meanwhile, which a single drag would report as the explorer's rate.
@@ -122,10 +127,12 @@ class DragRate:
     moves: int = 0
     picture: str = "canvas"
     rates: tuple[float, ...] = ()  # pictures per second of each drag made for this row
+    values: int | None = None  # new values a dragged slider showed (None: not a slider)
     HEADER: ClassVar[tuple[str, ...]] = (
         "browser: drag",
         "picture",
         "moves",
+        "values",
         "pictures",
         "per s",
         "range",
@@ -146,6 +153,7 @@ class DragRate:
             self.name,
             self.picture,
             str(self.moves),
+            "" if self.values is None else str(self.values),
             str(self.frames),
             f"{self.fps:.1f}",
             f"{min(self.rates):.1f}-{max(self.rates):.1f}" if len(self.rates) > 1 else "",
@@ -358,11 +366,16 @@ def _slider_steps(page, case: Case, slider, steps: int) -> StepLatency:
 
 
 # A mouse drag generated in the page, one move per animation frame (as Chromium delivers a real
-# mouse's moves): press at (px, py), move along (cx + dx sin, cy + dy sin) of the time, release.
+# mouse's moves): press at (px, py), move along (cx + dx w, cy + dy w) with w a wave of the time
+# in [-1, 1] (a sine, or a triangle: constant speed, as a hand sweeps a slider), release.
 # Each event is sent as a pointer event and as its mouse event (the explorers of older
 # checkouts listen to mouse events), all to the element pressed (as a captured pointer).
-DRAG_JS = """async ([px, py, cx, cy, dx, dy, period, duration]) => {
+# In a slider, the values it showed are counted: a new readout after a move is a new value.
+DRAG_JS = """async ([px, py, cx, cy, dx, dy, period, duration, triangle]) => {
     const target = document.elementFromPoint(px, py);
+    const slider = target.closest('.widget-slider');
+    const readout = slider && slider.querySelector('.widget-readout');
+    const reading = () => (readout ? readout.textContent : null);
     const fire = (kind, x, y, buttons) => {
         const common = {
             clientX: x, clientY: y, bubbles: true, cancelable: true, composed: true,
@@ -373,28 +386,36 @@ DRAG_JS = """async ([px, py, cx, cy, dx, dy, period, duration]) => {
         }));
         target.dispatchEvent(new MouseEvent('mouse' + kind, common));
     };
+    const wave = (t) => {
+        if (!triangle) return Math.sin(2 * Math.PI * t / period);
+        const phase = (t / period + 0.25) % 1;  // 0 at t = 0, rising
+        return phase < 0.5 ? 4 * phase - 1 : 3 - 4 * phase;
+    };
     const start = performance.now();
     fire('down', px, py, 1);
-    let [x, y, moves] = [px, py, 0];
+    let [x, y, moves, values, last] = [px, py, 0, 0, reading()];
     await new Promise((done) => {
         const step = () => {
             const t = performance.now() - start;
             if (t >= duration) { done(); return; }
-            const s = Math.sin(2 * Math.PI * t / period);
-            [x, y] = [cx + dx * s, cy + dy * s];
+            const w = wave(t);
+            [x, y] = [cx + dx * w, cy + dy * w];
             fire('move', x, y, 1);
             moves += 1;
+            const now = reading();
+            if (now !== last) { values += 1; last = now; }
             requestAnimationFrame(step);
         };
         requestAnimationFrame(step);
     });
     fire('up', x, y, 0);
-    return [start, performance.now(), moves];
+    return [start, performance.now(), moves, readout ? values : -1];
 }"""
 DRAG_PERIOD_MS = 1500.0  # one to-and-fro of the pointer
+SLIDER_SWING = 0.45  # of the track's width, each side of its middle
 
 
-def _drag_row(page, name, kind, aim, seconds, target) -> DragRate:
+def _drag_row(page, name, kind, aim, seconds, target, triangle: bool = False) -> DragRate:
     """Drag ``DRAG_REPEATS`` times (once for ``quick``); the row of the median drag. Before
     each, ``aim()`` gives where to press, and the centre and swing of the moves: a slider's
     handle is pressed where it is now (a press beside the handle of an ipywidgets slider moves
@@ -402,12 +423,13 @@ def _drag_row(page, name, kind, aim, seconds, target) -> DragRate:
     drags = []
     for _ in range(DRAG_REPEATS if seconds >= 3.0 else 1):
         press, center, swing = aim()
-        args = [*press, *center, *swing, DRAG_PERIOD_MS, seconds * 1000.0]
-        start, end, moves = page.evaluate(DRAG_JS, args)
+        args = [*press, *center, *swing, DRAG_PERIOD_MS, seconds * 1000.0, triangle]
+        start, end, moves, values = page.evaluate(DRAG_JS, args)
         page.wait_for_timeout(1500)  # the pictures still on their way
         draws = _draws(page, start, kind)
         what = "/".join(sorted({w for _, w in draws})) or "none"
-        drags.append(drag_rate(name, [t for t, _ in draws], start, end, target, moves, what))
+        drag = drag_rate(name, [t for t, _ in draws], start, end, target, moves, what)
+        drags.append(replace(drag, values=values if values >= 0 else None))
     return median_drag(drags)
 
 
@@ -420,10 +442,10 @@ def _slider_drag(page, case: Case, slider, seconds: float) -> DragRate:
         x0 = handle_box["x"] + handle_box["width"] / 2
         y0 = handle_box["y"] + handle_box["height"] / 2
         middle = box["x"] + box["width"] / 2
-        return (x0, y0), (middle, y0), (box["width"] / 3, 0.0)
+        return (x0, y0), (middle, y0), (SLIDER_SWING * box["width"], 0.0)
 
     kind, target = ("3d", FPS_3D) if case.scene else ("2d", FPS_2D)  # the picture it moves
-    return _drag_row(page, f"{case.name}: slider", kind, aim, seconds, target)
+    return _drag_row(page, f"{case.name}: slider", kind, aim, seconds, target, triangle=True)
 
 
 def _key_drag(page, case: Case, explorer, harness, seconds: float) -> DragRate:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import sys
 import textwrap
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import ClassVar
 
@@ -234,9 +234,12 @@ def test_the_browser_benchmark_rows_and_targets():
         middle = bb.median_drag(order)
         assert middle.frames == 34 and middle.fps == 34.0 and middle.met
         assert sorted(middle.rates) == [25.0, 34.0, 50.0]
-        assert middle.cells()[5] == "25.0-50.0"
+        assert middle.cells()[6] == "25.0-50.0"
     assert bb.median_drag(runs[:2]).fps == 25.0  # of two, the slower
-    assert bb.median_drag([runs[0]]).cells()[5] == ""  # one drag: no range
+    assert bb.median_drag([runs[0]]).cells()[6] == ""  # one drag: no range
+    # A slider drag shows the new values the slider offered; another drag leaves it empty.
+    assert middle.cells()[3] == "" and replace(middle, values=41).cells()[3] == "41"
+    assert bb.DragRate.HEADER[3] == "values" and len(bb.DragRate.HEADER) == len(middle.cells())
     with pytest.raises(ValueError, match="at least one"):
         bb.median_drag([])
     lines = runner.format_table([fast, drag]).splitlines()
