@@ -184,6 +184,11 @@ class Viewer:
         )
         self.plotter.set_background(background)
         self.plotter.render_window.SetMultiSamples(int(multi_samples))  # before the first render
+        # Translucent actors (the lessons' ghosts, all of one colour) are blended as they are
+        # drawn, not by VTK's order-independent pass: layers of one colour and opacity give
+        # the same picture in any order, and the pass cost a software render 3 of its 9 ms.
+        for renderer in self.plotter.renderers:
+            renderer.SetUseOIT(False)
         self.renders = 0
         self._actors: dict[int, object] = {}
         self._surfaces: dict[int, SmoothSurface] = {}  # smooth meshes, by id of their PolyData
@@ -586,11 +591,15 @@ class WorldAxes:
         tips = origin + length * np.eye(3)
         # One actor for the three lines (coloured per line): a software renderer pays about
         # 0.3 ms per actor and render, more than for the few cells of a line.
+        # Opaque, in the colours that 70 % of each over the background gives: any translucent
+        # actor makes every render add a translucent pass (about 2 of a 480 x 380 render's
+        # 5 ms in software; python -m benchmarks --only scene).
         self.lines = pv.PolyData(np.vstack([origin, tips]), lines=[2, 0, 1, 2, 0, 2, 2, 0, 3])
-        self.lines.cell_data["colors"] = np.array([_rgb(COLORS[n]) for n in _AXIS_NAMES])
-        viewer.plotter.add_mesh(
-            self.lines, scalars="colors", rgb=True, line_width=width, opacity=0.7
-        )  # fmt: skip
+        background = np.array(viewer.plotter.background_color.float_rgb)
+        self.lines.cell_data["colors"] = np.array(
+            [_rgb(0.7 * _rgb(COLORS[n]) / 255 + 0.3 * background) for n in _AXIS_NAMES]
+        )
+        viewer.plotter.add_mesh(self.lines, scalars="colors", rgb=True, line_width=width)
         for k, name in enumerate(_AXIS_NAMES):
             tip = tips[k]
             if labels:
@@ -666,8 +675,8 @@ class ObjectAxes:
         self.viewer.set_visible(self.body, visible)
 
 
-def _rgb(color: str) -> np.ndarray:
-    """A colour as three uint8 (for per-cell colours)."""
+def _rgb(color) -> np.ndarray:
+    """A colour (a name, or three floats in [0, 1]) as three uint8 (for per-cell colours)."""
     from matplotlib.colors import to_rgb
 
     return np.round(np.array(to_rgb(color)) * 255).astype(np.uint8)

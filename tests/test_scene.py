@@ -307,6 +307,83 @@ def test_object_axes_point_along_the_columns_of_the_matrix():
     v.close()
 
 
+def test_the_world_axes_are_opaque_in_the_colours_of_70_percent_over_the_background():
+    """Any translucent actor costs every render a translucent pass (in software, about 2 of a
+    480 x 380 render's 5 ms), so the axes are opaque and mixed with the background instead."""
+    from matplotlib.colors import to_rgb
+
+    v = scene.Viewer(size=SIZE, backend_name="image")
+    try:
+        v.plotter.set_background("#ffeedd")
+        axes = scene.WorldAxes(v, labels=False)
+        actor = next(iter(v.plotter.renderer.actors.values()))
+        assert actor.GetProperty().GetOpacity() == 1.0
+        background = np.array(to_rgb("#ffeedd"))
+        expected = [0.7 * np.array(to_rgb(scene.COLORS[n])) + 0.3 * background for n in "xyz"]
+        assert np.array_equal(axes.lines.cell_data["colors"], np.round(255 * np.array(expected)))
+    finally:
+        v.close()
+
+
+def test_ghosts_look_as_the_order_independent_translucency_draws_them(mesh):
+    """Ghosts are blended as drawn (VTK's order-independent pass cost a third of a render):
+    two overlapping ghosts of one colour over an opaque mesh give the same picture."""
+    v = scene.Viewer(size=(240, 180), backend_name="image")
+    try:
+        v.add_mesh(mesh)
+        for angle in (35.0, 70.0):
+            ghost = v.add_mesh(mesh, color=scene.COLORS["ghost"], opacity=0.3)
+            turn = Rotation.from_euler("y", angle, degrees=True).as_matrix()
+            v.set_points(ghost, np.asarray(mesh.vertices) @ turn.T)
+        v.look_at()
+        pictures = []
+        for order_independent in (False, True):
+            for renderer in v.plotter.renderers:
+                renderer.SetUseOIT(order_independent)
+            v.render()
+            pictures.append(v.pixels().astype(int))
+        drawn = np.abs(pictures[1] - 255).max(axis=2) > 8  # not background
+        difference = np.abs(pictures[0] - pictures[1]).max(axis=2)
+        assert drawn.mean() > 0.04  # the meshes fill part of the view
+        assert np.mean(difference > 8) < 0.002 and difference.max() < 40
+    finally:
+        v.close()
+
+
+def test_a_viewer_blends_translucent_actors_as_drawn():
+    v = scene.Viewer(size=SIZE, shape=(1, 2), backend_name="image")
+    try:
+        assert [r.GetUseOIT() for r in v.plotter.renderers] == [False, False]
+    finally:
+        v.close()
+
+
+@pytest.mark.parametrize(
+    "factory",
+    [
+        "rigid_transform_explorer",
+        "matrix_lerp_explorer",
+        "angles_explorer",
+        "fixed_euler_explorer",
+        "gimbal_explorer",
+        "euler_interpolation_explorer",
+        "interpolation_comparison_explorer",
+        "keypress_explorer",
+    ],
+)
+def test_a_3d_explorer_draws_nothing_translucent_but_its_ghosts(factory):
+    from matplotlib.colors import to_rgb
+
+    viewer = getattr(kf.widgets, factory)().viewer
+    ghost = to_rgb(scene.COLORS["ghost"])
+    actors = [actor for renderer in viewer.plotter.renderers for actor in renderer.GetActors()]
+    assert len(actors) >= 2
+    for actor in actors:
+        prop = actor.GetProperty()
+        if actor.GetVisibility() and prop.GetOpacity() < 1.0:
+            assert np.allclose(prop.GetColor(), ghost), (factory, prop.GetOpacity())
+
+
 @pytest.mark.parametrize("order", ["yxz", "xyz", "zxz"])
 def test_gimbal_rings_turn_nested_like_intrinsic_euler_angles(order):
     v = scene.Viewer(size=SIZE, backend_name="image")
