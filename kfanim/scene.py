@@ -186,7 +186,8 @@ class Viewer:
         self.plotter.render_window.SetMultiSamples(int(multi_samples))  # before the first render
         # Translucent actors (the lessons' ghosts, all of one colour) are blended as they are
         # drawn, not by VTK's order-independent pass: layers of one colour and opacity give
-        # the same picture in any order, and the pass cost a software render 3 of its 9 ms.
+        # the same picture in any order, and the pass took lesson 08's software render from
+        # 6.1 to 9.3 ms (measured here, the ghost shown).
         for renderer in self.plotter.renderers:
             renderer.SetUseOIT(False)
         self.renders = 0
@@ -591,9 +592,9 @@ class WorldAxes:
         tips = origin + length * np.eye(3)
         # One actor for the three lines (coloured per line): a software renderer pays about
         # 0.3 ms per actor and render, more than for the few cells of a line.
-        # Opaque, in the colours that 70 % of each over the background gives: any translucent
-        # actor makes every render add a translucent pass (about 2 of a 480 x 380 render's
-        # 5 ms in software; python -m benchmarks --only scene).
+        # Opaque, in the colours that 70 % of each over the background gives: a translucent
+        # actor makes every render add a translucent pass (lesson 06's software render of
+        # 480 x 380 took 5.8 ms with the axes at opacity 0.7, 3.5 ms with them opaque).
         self.lines = pv.PolyData(np.vstack([origin, tips]), lines=[2, 0, 1, 2, 0, 2, 2, 0, 3])
         background = np.array(viewer.plotter.background_color.float_rgb)
         self.lines.cell_data["colors"] = np.array(

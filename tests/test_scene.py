@@ -308,8 +308,8 @@ def test_object_axes_point_along_the_columns_of_the_matrix():
 
 
 def test_the_world_axes_are_opaque_in_the_colours_of_70_percent_over_the_background():
-    """Any translucent actor costs every render a translucent pass (in software, about 2 of a
-    480 x 380 render's 5 ms), so the axes are opaque and mixed with the background instead."""
+    """A translucent actor costs every render a translucent pass (lesson 06's software render:
+    5.8 ms with the axes at 0.7, 3.5 ms opaque), so they are mixed with the background."""
     from matplotlib.colors import to_rgb
 
     v = scene.Viewer(size=SIZE, backend_name="image")
@@ -327,7 +327,7 @@ def test_the_world_axes_are_opaque_in_the_colours_of_70_percent_over_the_backgro
 
 def test_ghosts_look_as_the_order_independent_translucency_draws_them(mesh):
     """Ghosts are blended as drawn (VTK's order-independent pass cost a third of a render):
-    two overlapping ghosts of one colour over an opaque mesh give the same picture."""
+    two overlapping ghosts of one colour over an opaque mesh look as that pass draws them."""
     v = scene.Viewer(size=(240, 180), backend_name="image")
     try:
         v.add_mesh(mesh)
