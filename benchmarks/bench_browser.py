@@ -30,7 +30,10 @@ its notebooks are served and it comes first on the kernel's ``PYTHONPATH``; its 
 then found as they were drawn there (an ipympl canvas: ``drawImage`` calls on it; an
 ``ipywidgets.Image``: ``load`` events of the ``<img>``). Draws less than 2 ms apart count as one
 picture. ``KFANIM_BENCH_CASES="02 hermite,06,studio"`` measures only the cases whose names start
-so. This is a benchmark, not a test: targets not met are reported in the table.
+so. This is a benchmark, not a test: targets not met are reported in the table. Before the rows it
+prints two probes of the machine (the page's frame rate while idle, and the time of a fixed
+Python loop): on a shared 2-core machine a whole run can be a third slower on another day, and
+the probes tell that from a change of the code.
 """
 
 from __future__ import annotations
@@ -415,6 +418,36 @@ DRAG_PERIOD_MS = 1500.0  # one to-and-fro of the pointer
 SLIDER_SWING = 0.45  # of the track's width, each side of its middle
 
 
+# The machine, printed before the rows: the same two probes on every run, so that runs on
+# different days (or beside other work) can be told apart from changes of the code.
+IDLE_FRAMES_JS = """async (ms) => {
+    const start = performance.now();
+    let frames = 0;
+    await new Promise((done) => {
+        const tick = () => {
+            frames += 1;
+            if (performance.now() - start < ms) requestAnimationFrame(tick); else done();
+        };
+        requestAnimationFrame(tick);
+    });
+    return frames * 1000 / (performance.now() - start);
+}"""
+
+
+def cpu_loop_ms(n: int = 1_000_000, repeats: int = 5) -> float:
+    """The median time (ms) of a fixed pure-Python loop of ``n`` steps: slower when the CPU is
+    slower or shared."""
+    import time
+
+    times = []
+    for _ in range(repeats):
+        start, total = time.perf_counter(), 0
+        for i in range(n):
+            total += i * i
+        times.append(time.perf_counter() - start)
+    return 1000.0 * median(times)
+
+
 def _drag_row(page, name, kind, aim, seconds, target, triangle: bool = False) -> DragRate:
     """Drag ``DRAG_REPEATS`` times (once for ``quick``); the row of the median drag. Before
     each, ``aim()`` gives where to press, and the centre and swing of the moves: a slider's
@@ -615,6 +648,12 @@ def run(quick: bool = False, root: str | os.PathLike | None = None, log=None) ->
                                 page, "import json, kfanim; print(json.dumps(kfanim.__file__))"
                             )
                             print(f"  the kernel's kfanim: {where}", file=log, flush=True)
+                            idle = page.evaluate(IDLE_FRAMES_JS, 1000)
+                            print(
+                                f"  the machine: the page idles at {idle:.1f} frames/s; a fixed"
+                                f" Python loop takes {cpu_loop_ms():.0f} ms",
+                                file=log, flush=True,
+                            )  # fmt: skip
                         opened = case.notebook
                     print(f"  {case.name} ({case.cls})", file=log, flush=True)
                     try:

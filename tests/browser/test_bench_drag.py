@@ -72,3 +72,11 @@ def test_a_sine_drag_on_a_canvas_counts_no_values(page):
     t = xy[:, 2] - start
     expected = center[1] + swing[1] * np.sin(2 * np.pi * t / bb.DRAG_PERIOD_MS)
     assert np.allclose(xy[:, 1], expected, atol=0.5) and np.allclose(xy[:, 0], center[0])
+
+
+def test_the_machine_probes_measure_the_page_and_the_cpu(page):
+    page.set_content(PAGE)
+    idle = page.evaluate(bb.IDLE_FRAMES_JS, 500)
+    assert 5.0 < idle < 250.0  # headless chromium draws at about 60 frames a second
+    small, large = bb.cpu_loop_ms(2_000, 3), bb.cpu_loop_ms(400_000, 3)
+    assert 0.0 < small < large  # 200 times the work takes longer
