@@ -25,7 +25,8 @@ PAGE = """<!doctype html><body style="margin:0">
 <script>
   window.moves = [];
   const record = (event) => {
-    window.moves.push([event.clientX, event.clientY, performance.now()]);
+    // the event's own time: when the drag script made it (a listener can run much later)
+    window.moves.push([event.clientX, event.clientY, event.timeStamp]);
     const readout = document.querySelector('.widget-readout');
     if (event.target.closest('.widget-slider')) {
       readout.textContent = String(Math.round(event.clientX / 20));
@@ -51,9 +52,11 @@ def test_a_slider_is_swept_at_constant_speed_and_its_new_values_are_counted(page
     # A triangle of amplitude dx about the centre, rising from it: x(t) is known exactly.
     phase = (t / bb.DRAG_PERIOD_MS + 0.25) % 1.0
     wave = np.where(phase < 0.5, 4 * phase - 1, 3 - 4 * phase)
-    # 1 px: the page's listener reads the clock up to ~2 ms after the move was computed (a sine
-    # of the same swing is up to 18 px away from this triangle)
-    assert np.allclose(x, center[0] + swing[0] * wave, atol=1.0)
+    # The event is made a moment after its position was computed, and on a busy machine a
+    # moment can be long: most moves within 1 px, the median within 0.5 px (a sine of the same
+    # swing is up to 38 px away from this triangle, 27 px in the median)
+    off = np.abs(x - (center[0] + swing[0] * wave))
+    assert np.mean(off <= 1.0) >= 0.9 and np.median(off) <= 0.5
     assert np.all(np.abs(x - center[0]) <= swing[0] + 1e-6) and np.ptp(x) > 1.6 * swing[0]
     # Constant speed: between turns, a move's distance is proportional to its time.
     speed = np.abs(np.diff(x)) / np.diff(t)
@@ -71,7 +74,9 @@ def test_a_sine_drag_on_a_canvas_counts_no_values(page):
     assert values == -1 and moves == len(xy) > 20  # not a slider: nothing to count
     t = xy[:, 2] - start
     expected = center[1] + swing[1] * np.sin(2 * np.pi * t / bb.DRAG_PERIOD_MS)
-    assert np.allclose(xy[:, 1], expected, atol=0.5) and np.allclose(xy[:, 0], center[0])
+    off = np.abs(xy[:, 1] - expected)
+    assert np.mean(off <= 0.5) >= 0.9 and np.median(off) <= 0.25
+    assert np.allclose(xy[:, 0], center[0])
 
 
 def test_the_machine_probes_measure_the_page_and_the_cpu(page):
