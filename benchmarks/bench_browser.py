@@ -44,6 +44,7 @@ import os
 import re
 import sys
 import tempfile
+import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import ClassVar
@@ -437,8 +438,6 @@ IDLE_FRAMES_JS = """async (ms) => {
 def cpu_loop_ms(n: int = 1_000_000, repeats: int = 5) -> float:
     """The median time (ms) of a fixed pure-Python loop of ``n`` steps: slower when the CPU is
     slower or shared."""
-    import time
-
     times = []
     for _ in range(repeats):
         start, total = time.perf_counter(), 0

@@ -43,6 +43,7 @@ VIEWS = (
     "figures_global",
     "figures_orientation",
     "scene",
+    "scene_parts",
     "surface",
     "canvas",
     "vector_layer",
