@@ -256,14 +256,20 @@ def browser(chromium_path):
         browser.close()
 
 
+def new_page(browser):
+    """A page in a new, empty browser context (no cookies, no storage); close its
+    ``page.context`` when done."""
+    context = browser.new_context(viewport={"width": 1280, "height": 1000}, device_scale_factor=1)
+    context.set_default_timeout(30_000)
+    return context.new_page()
+
+
 @pytest.fixture
 def page(browser):
     """A new, empty browser context (no cookies, no storage) and one page in it."""
-    context = browser.new_context(viewport={"width": 1280, "height": 1000}, device_scale_factor=1)
-    context.set_default_timeout(30_000)
-    page = context.new_page()
+    page = new_page(browser)
     yield page
-    context.close()
+    page.context.close()
 
 
 class Shots:

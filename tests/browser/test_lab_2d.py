@@ -7,6 +7,7 @@ what the lesson says should happen, read from the page (a slider's readout, the 
 a readout's text) and checked against the kernel's state (``kernel_eval``): the dragged key is
 under the pointer, a handle dragged past the edge stays at the edge, a refused edit leaves
 every slider showing the state and a message saying why, Play continues from the slider.
+Lesson 04's run also checks that no control label is cut off (``readable.assert_readable``).
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from .conftest import (
     screenshot_changes,
     wait_until_stable,
 )
+from .readable import assert_readable
 
 REPO = Path(__file__).resolve().parents[2]
 PIXEL_TOLERANCE = 1.5  # a dragged handle is drawn this close to where the pointer holds it
@@ -433,6 +435,7 @@ def caption_error(explorer) -> float:
 @needs("04_global_methods")
 def test_lesson_04_global_explorers_follow_the_student(page, jupyterlab, shots):
     run_notebook(page, jupyterlab, "04_global_methods")
+    assert_readable(page, shots, "04_global_methods")
 
     # -- polynomial: two more keys with the keyboard; Chebyshev spacing tames Runge's swing
     explorer, canvas = mark_explorer(page, "PolynomialExplorer")

@@ -13,6 +13,9 @@ And once per explorer: a drag that ends outside the picture keeps turning (the p
 captured) and is released when the button is (a move afterwards turns nothing); the wheel zooms
 (the view angle narrows); a double click puts the camera back where it started.
 
+Right after each Run All, ``readable.assert_readable`` checks the notebook's control labels
+(none cut off) and its own layout checks, on the same run.
+
 Lesson 09's gimbal explorer (the first one) is driven by test_lab_09.py; lesson 11 and the
 Studio have their own files.
 """
@@ -36,6 +39,7 @@ from .conftest import (
     run_all_cells,
     wait_until_stable,
 )
+from .readable import assert_readable
 
 REPO = Path(__file__).resolve().parents[2]
 DEGREES_PER_PIXEL = 0.5  # kfanim.scene.DEGREES_PER_PIXEL (checked in the kernel below)
@@ -232,36 +236,38 @@ def drive_views(page, shots, names: list[str], expected: list[str]) -> list[str]
     return report
 
 
-def run_notebook(page, jupyterlab, notebook: str):
+def run_notebook(page, jupyterlab, notebook: str, shots):
+    """Open and run ``notebook`` as a student does; no errors, and every label readable."""
     if not (REPO / "notebooks" / f"{notebook}.ipynb").exists():
         pytest.skip(f"notebooks/{notebook}.ipynb is not written yet")
     open_notebook(page, jupyterlab, notebook)
     run_all_cells(page)
     assert errors_on_page(page) == []
+    assert_readable(page, shots, notebook)
 
 
 def test_lesson_05_drag_turns_the_rigid_transform_view(jupyterlab, page, shots):
-    run_notebook(page, jupyterlab, "06_rotation_matrices")
+    run_notebook(page, jupyterlab, "06_rotation_matrices", shots)
     drive_views(page, shots, ["RigidTransformExplorer"], ["RigidTransformExplorer"])
 
 
 def test_lesson_06_drag_turns_the_matrix_interpolation_views(jupyterlab, page, shots):
-    run_notebook(page, jupyterlab, "07_matrix_interpolation")
+    run_notebook(page, jupyterlab, "07_matrix_interpolation", shots)
     drive_views(page, shots, ["MatrixLerpExplorer"], ["MatrixLerpExplorer"])
 
 
 def test_lesson_07_drag_turns_every_angles_view(jupyterlab, page, shots):
-    run_notebook(page, jupyterlab, "08_fixed_and_euler_angles")
+    run_notebook(page, jupyterlab, "08_fixed_and_euler_angles", shots)
     names = ["AnglesExplorer", "FixedEulerExplorer"]
     drive_views(page, shots, names, ["AnglesExplorer", "AnglesExplorer", "FixedEulerExplorer"])
 
 
 def test_lesson_08_drag_turns_the_euler_interpolation_views(jupyterlab, page, shots):
-    run_notebook(page, jupyterlab, "09_gimbal_lock")
+    run_notebook(page, jupyterlab, "09_gimbal_lock", shots)
     drive_views(page, shots, ["EulerInterpolationExplorer"], ["EulerInterpolationExplorer"])
 
 
 def test_lesson_09_drag_turns_the_interpolation_comparison_views(jupyterlab, page, shots):
-    run_notebook(page, jupyterlab, "10_quaternions_and_slerp")
+    run_notebook(page, jupyterlab, "10_quaternions_and_slerp", shots)
     names = ["InterpolationComparisonExplorer"]
     drive_views(page, shots, names, names)

@@ -8,13 +8,16 @@ ipywidgets slider. The slider looks like the ipywidgets slider it replaces (same
 classes: the page's ipywidgets styles draw it). While a slider is dragged, the kernel goes busy
 and idle for every value, and the page's icon stays as it is (the environment's JupyterLab page
 config turns off the busy favicon, ``jupyter-config/labconfig``).
+
+Both tests use one run of lesson 04 (``lesson_04``: a Run All is most of a browser test's time);
+the first only reads the slider's looks.
 """
 
 from __future__ import annotations
 
 import pytest
 
-from .conftest import errors_on_page
+from .conftest import errors_on_page, new_page
 from .test_lab_2d import (
     ask,
     eventually,
@@ -57,6 +60,15 @@ WATCH_ICON_JS = """() => {
 }"""
 
 
+@pytest.fixture(scope="module")
+def lesson_04(browser, jupyterlab):
+    """A page with lesson 04 run once (Run All Cells) for this file's tests."""
+    page = new_page(browser)
+    run_notebook(page, jupyterlab, "04_global_methods")
+    yield page
+    page.context.close()
+
+
 def wait_for_u(page, expected: float) -> None:
     assert eventually(page, lambda: abs(ask(page, "_e.u") - expected) < 1e-9), (
         ask(page, "_e.u"),
@@ -73,8 +85,49 @@ def agrees(page, control, expected: float) -> None:
 
 
 @needs("04_global_methods")
-def test_the_u_slider_follows_the_mouse_the_keys_and_the_readout(page, jupyterlab, shots):
-    run_notebook(page, jupyterlab, "04_global_methods")
+def test_the_lesson_sliders_are_drawn_as_ipywidgets_sliders(lesson_04, shots):
+    """Same elements and classes as an ipywidgets slider, so the page's ipywidgets styles give
+    the same look: the label column as wide as the style says, the readout after the track, a
+    round handle as tall as the track's ipywidgets handle, centred on the track."""
+    page = lesson_04
+    explorer, _ = mark_explorer(page, "BezierExplorer")
+    u = slider(explorer, "u")
+    u.scroll_into_view_if_needed()
+    looks = u.evaluate(
+        """(el) => {
+            const handle = el.querySelector('.noUi-handle');
+            const style = getComputedStyle(handle);
+            const box = (q) => el.querySelector(q).getBoundingClientRect();
+            const size = getComputedStyle(document.body)
+                .getPropertyValue('--jp-widgets-slider-handle-size').trim();
+            return {
+                classes: [...el.classList],
+                label: box('.widget-label').width, track: box('.noUi-base'),
+                readout: box('.widget-readout'), handle: box('.noUi-handle'),
+                radius: style.borderRadius, size, width: el.getBoundingClientRect().width,
+                labelWidth: el.querySelector('.widget-label').style.width,
+            };
+        }"""
+    )
+    shots.take(u, "u-slider")
+    for name in ("widget-slider", "widget-hslider", "widget-inline-hbox"):
+        assert name in looks["classes"]
+    assert looks["labelWidth"] == ask(page, "_e.controls['u'].style.description_width")
+    assert looks["label"] == pytest.approx(float(looks["labelWidth"].removesuffix("px")), abs=1)
+    assert looks["readout"]["x"] >= looks["track"]["x"] + looks["track"]["width"]
+    assert looks["radius"] == "50%"
+    assert looks["handle"]["height"] == pytest.approx(float(looks["size"].removesuffix("px")))
+    track_middle = looks["track"]["y"] + looks["track"]["height"] / 2
+    handle_middle = looks["handle"]["y"] + looks["handle"]["height"] / 2
+    assert handle_middle == pytest.approx(track_middle, abs=1.0)
+    assert looks["width"] == pytest.approx(
+        float(ask(page, "_e.controls['u'].layout.width").removesuffix("px")), abs=1
+    )
+
+
+@needs("04_global_methods")
+def test_the_u_slider_follows_the_mouse_the_keys_and_the_readout(lesson_04, shots):
+    page = lesson_04
     explorer, canvas = mark_explorer(page, "BezierExplorer")
     u = slider(explorer, "u")
     u.scroll_into_view_if_needed()
@@ -140,44 +193,3 @@ def test_the_u_slider_follows_the_mouse_the_keys_and_the_readout(page, jupyterla
     agrees(page, u, 0.0)
     assert errors_on_page(page) == []
     shots.take(explorer, "after-typing")
-
-
-@needs("04_global_methods")
-def test_the_lesson_sliders_are_drawn_as_ipywidgets_sliders(page, jupyterlab, shots):
-    """Same elements and classes as an ipywidgets slider, so the page's ipywidgets styles give
-    the same look: the label column as wide as the style says, the readout after the track, a
-    round handle as tall as the track's ipywidgets handle, centred on the track."""
-    run_notebook(page, jupyterlab, "04_global_methods")
-    explorer, _ = mark_explorer(page, "BezierExplorer")
-    u = slider(explorer, "u")
-    u.scroll_into_view_if_needed()
-    looks = u.evaluate(
-        """(el) => {
-            const handle = el.querySelector('.noUi-handle');
-            const style = getComputedStyle(handle);
-            const box = (q) => el.querySelector(q).getBoundingClientRect();
-            const size = getComputedStyle(document.body)
-                .getPropertyValue('--jp-widgets-slider-handle-size').trim();
-            return {
-                classes: [...el.classList],
-                label: box('.widget-label').width, track: box('.noUi-base'),
-                readout: box('.widget-readout'), handle: box('.noUi-handle'),
-                radius: style.borderRadius, size, width: el.getBoundingClientRect().width,
-                labelWidth: el.querySelector('.widget-label').style.width,
-            };
-        }"""
-    )
-    shots.take(u, "u-slider")
-    for name in ("widget-slider", "widget-hslider", "widget-inline-hbox"):
-        assert name in looks["classes"]
-    assert looks["labelWidth"] == ask(page, "_e.controls['u'].style.description_width")
-    assert looks["label"] == pytest.approx(float(looks["labelWidth"].removesuffix("px")), abs=1)
-    assert looks["readout"]["x"] >= looks["track"]["x"] + looks["track"]["width"]
-    assert looks["radius"] == "50%"
-    assert looks["handle"]["height"] == pytest.approx(float(looks["size"].removesuffix("px")))
-    track_middle = looks["track"]["y"] + looks["track"]["height"] / 2
-    handle_middle = looks["handle"]["y"] + looks["handle"]["height"] / 2
-    assert handle_middle == pytest.approx(track_middle, abs=1.0)
-    assert looks["width"] == pytest.approx(
-        float(ask(page, "_e.controls['u'].layout.width").removesuffix("px")), abs=1
-    )

@@ -1,19 +1,14 @@
-"""Readable in a real JupyterLab and chromium: no control label cut off ("number of ke..."), and
-lesson 08's angle sliders kept together (never one alone on a second row).
+"""Readable in a real JupyterLab and chromium: no control label cut off ("number of ke..."),
+lesson 08's angle sliders kept together (never one alone on a second row), lesson 09's gauge
+says what its ends mean, right under it.
 
 Measured in the page, in the font chromium really uses: an element whose text is wider than
-its box (``scrollWidth > clientWidth``) shows an ellipsis.
+its box (``scrollWidth > clientWidth``) shows an ellipsis. ``assert_readable`` runs right after
+Run All Cells, in the browser test of each lesson with explorers that had cut labels (04,
+06-10): one run of the notebook for both (a notebook run is most of a browser test's time).
 """
 
 from __future__ import annotations
-
-from pathlib import Path
-
-import pytest
-
-from .conftest import errors_on_page, open_notebook, run_all_cells
-
-REPO = Path(__file__).resolve().parents[2]
 
 # Every visible control label and toggle button: cut off when its text is wider than its box.
 CUT_LABELS_JS = """() => {
@@ -44,23 +39,9 @@ ANGLE_SLIDERS_JS = """() => {
 }"""
 
 
-@pytest.mark.parametrize(
-    "notebook",
-    [
-        "04_global_methods",
-        "06_rotation_matrices",
-        "07_matrix_interpolation",
-        "08_fixed_and_euler_angles",
-        "09_gimbal_lock",
-        "10_quaternions_and_slerp",
-    ],
-)
-def test_no_control_label_is_cut_off(page, jupyterlab, shots, notebook):
-    if not (REPO / "notebooks" / f"{notebook}.ipynb").exists():
-        pytest.skip(f"notebooks/{notebook}.ipynb is not written yet")
-    open_notebook(page, jupyterlab, notebook)
-    run_all_cells(page)
-    assert errors_on_page(page) == []
+def assert_readable(page, shots, notebook: str) -> None:
+    """After Run All Cells of ``notebook``: no visible control label is cut off, and the
+    lesson's own layout checks (08: the angle sliders in one column; 09: the gauge's scale)."""
     page.wait_for_timeout(1000)
     shots.take(page, "run-all")
     cut = page.evaluate(CUT_LABELS_JS)
@@ -83,4 +64,4 @@ def test_no_control_label_is_cut_off(page, jupyterlab, shots, notebook):
         below = scale.bounding_box()["y"] - gauge.bounding_box()["y"]
         assert 0 < below < 60, below  # right under the gauge
         shots.take(gimbal, "gimbal-gauge")
-    assert cut == []
+    assert cut == [], f"control labels cut off: {cut}"
