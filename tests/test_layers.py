@@ -35,6 +35,7 @@ CORE = (
     "_track_curves",
     "_validate",
     "_rotation_checks",
+    "_curve_protocol",
 )
 PUBLIC_CORE = tuple(name for name in CORE if not name.startswith("_"))
 VIEWS = (
