@@ -148,6 +148,46 @@ def test_fixed_angles_equal_euler_angles_of_reversed_order(angles, order):
     )
 
 
+_QUARTER_TURNS = st.integers(-4, 4).map(lambda k: k * 90.0)  # 0 and 180 among them, and more
+
+
+def _degrees_from(value: float, target: float) -> float:
+    """How far ``value`` is from ``target`` (degrees), up to whole turns."""
+    return abs((value - target + 180.0) % 360.0 - 180.0)
+
+
+@given(
+    degrees=st.lists(
+        st.one_of(_QUARTER_TURNS, st.floats(-400.0, 400.0, allow_nan=False)), min_size=3, max_size=3
+    ),
+    same_ends=st.booleans(),
+)
+@example(degrees=[10.0, 45.0, 90.0], same_ends=False)  # the lesson's 57.0 degrees apart
+@example(degrees=[10.0, 45.0, 370.0], same_ends=False)  # t1 = t3 up to a whole turn
+@example(degrees=[10.0, 0.0, 90.0], same_ends=False)  # t2 = 0
+@example(degrees=[30.0, 180.0, 210.0], same_ends=False)  # two half turns
+@example(degrees=[10.0, 180.0, 90.0], same_ends=False)  # t2 = 180 alone is not enough
+@example(degrees=[0.0, 90.0, 180.0], same_ends=False)  # t3 - t1 = 180 alone is not enough
+def test_fixed_and_euler_zxz_of_the_same_angles_agree_only_where_lesson_08_says(degrees, same_ends):
+    """Lesson 08: fixed zxz and Euler zxz of the same (t1, t2, t3) are one rotation exactly when
+    t1 = t3, t2 = 0, or t2 and t3 - t1 are both 180 degrees (each up to whole turns)."""
+    if same_ends:
+        degrees[2] = degrees[0] + 360.0 * round(degrees[2] / 360.0)
+    t1, t2, t3 = degrees
+    ends, middle = _degrees_from(t3 - t1, 0.0), _degrees_from(t2, 0.0)
+    half_turns = max(_degrees_from(t2, 180.0), _degrees_from(t3 - t1, 180.0))
+    # Within a degree of a case (but not on it) the two differ by little: not asked here.
+    assume(all(d < 1e-9 or d >= 1.0 for d in (ends, middle, half_turns)))
+    angles = np.radians(degrees)
+    apart = np.degrees(
+        kf.rotation_angle(kf.fixed_angles(angles, "zxz"), kf.euler_angles(angles, "zxz"))
+    )
+    said = ends < 1e-9 or middle < 1e-9 or half_turns < 1e-9
+    assert (apart < 1e-6) == said, (degrees, apart)
+    if not said:
+        assert apart > 1e-3, (degrees, apart)
+
+
 def test_fixed_xyz_equals_euler_zyx_reversed_example():
     a, b, c = np.radians([10.0, 45.0, 90.0])
     np.testing.assert_allclose(
