@@ -52,9 +52,9 @@ def assert_readable(page, shots, notebook: str) -> None:
             one, two, three = boxes[first : first + 3]
             assert one["left"] == two["left"] == three["left"], boxes  # one column
             assert one["top"] < two["top"] < three["top"], boxes
-            explorer = page.locator(".kfanim-explorer").filter(has_text="fixed order").first
-            explorer.scroll_into_view_if_needed()
-            shots.take(explorer, "fixed-euler-controls")
+        explorer = page.locator(".kfanim-explorer").filter(has_text="fixed order").first
+        explorer.scroll_into_view_if_needed()
+        shots.take(explorer, "fixed-euler-controls")
     if notebook.startswith("09"):  # the gauge says what its 0 and 1 mean, beside it
         gimbal = page.locator(".kfanim-explorer").filter(has_text="pitch to 90").first
         gimbal.scroll_into_view_if_needed()
